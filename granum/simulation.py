@@ -650,6 +650,7 @@ class Simulation:
                                         wall_start, wall_index, wall_history, wall_touching)
         self._wall_list = (wall_start, wall_index, wall_history, wall_touching)
         self._chunk_rows = neighbor.balanced_chunks(row_start, self._threads)
+        self._late = neighbor.late_particles(row_start, neighbors, self._chunk_rows)
         self._position_at_build = state.position.copy()
         self._stats["rebuilds"] += 1
         self._walls.reindex(old_of_new if carry else np.full(n, -1, dtype=np.int64))
@@ -664,7 +665,8 @@ class Simulation:
         self._module.compute_forces(
             self._dt, self.gravity, s.position, s.velocity, s.angular_velocity, s.force,
             s.torque, s.radius, s.mass, s.inv_mass, s.inv_inertia, s.material,
-            row_start, neighbors, history, touching, self._chunk_rows, self._pair_table,
+            row_start, neighbors, history, touching, self._chunk_rows, *self._late,
+            self._pair_table,
             self._wall_kind, self._wall_geometry, self._wall_motion, self._wall_material,
             *self._wall_list, self._wall_load, self._force_buffer, self._torque_buffer,
             self._wall_buffer, self._chunk_max, self._chunk_contacts, self._chunk_bad,
@@ -730,10 +732,10 @@ class Simulation:
                 s.position, s.velocity, s.angular_velocity, s.force, s.torque, s.radius, s.mass,
                 s.inv_mass, s.inv_inertia, s.material, self._position_at_build,
                 0.5 * self._skin, row_start, neighbors, history, touching, self._chunk_rows,
-                self._pair_table, self._wall_kind, self._wall_geometry, self._wall_motion,
-                self._wall_material, *self._wall_list, self._wall_load, self._force_buffer,
-                self._torque_buffer, self._wall_buffer, self._chunk_max, self._chunk_contacts,
-                self._chunk_bad, *self._kernel_extras(done))
+                *self._late, self._pair_table, self._wall_kind, self._wall_geometry,
+                self._wall_motion, self._wall_material, *self._wall_list, self._wall_load,
+                self._force_buffer, self._torque_buffer, self._wall_buffer, self._chunk_max,
+                self._chunk_contacts, self._chunk_bad, *self._kernel_extras(done))
             if steps > 0 or status == codes.STATUS_REBUILD:
                 self._leapfrog_started = True
             self._walls.reached(done + steps, status == codes.STATUS_REBUILD,

@@ -97,6 +97,21 @@ def test_same_case_seed_and_threads_give_identical_numbers(bed_factory):
     assert np.array_equal(runs[0][1], runs[1][1])
 
 
+
+@pytest.mark.parametrize("threads", [1, 2])
+def test_a_run_split_into_pieces_gives_the_same_numbers(bed_factory, threads):
+    # The stepper finishes most particles inside the pair loop and the rest (and every
+    # particle at a chunk boundary) in a separate pass; both must round alike, or callbacks,
+    # outputs and restarts would change the trajectory.
+    whole, pieces = (bed_factory(threads=threads, count=200) for _ in range(2))
+    whole.run(steps=5000)
+    while pieces.step < 5000:
+        pieces.run(steps=min(37, 5000 - pieces.step))
+    assert whole.contact_count > 150  # landed: pair and wall contacts with history
+    for name in ("position", "velocity", "angular_velocity", "force"):
+        a, b = (getattr(s.particles, name)[np.argsort(s.particles.ids)] for s in (whole, pieces))
+        assert np.array_equal(a, b), name
+
 def test_different_seed_gives_a_different_fill(bed_factory):
     a = bed_factory(seed=1).particles.position
     b = bed_factory(seed=2).particles.position

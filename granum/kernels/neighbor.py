@@ -197,6 +197,24 @@ def balanced_chunks(row_start, nchunks):
     return bounds
 
 
+@njit(cache=True)
+def late_particles(row_start, neighbors, chunk_rows):
+    """Particles listed in a row of an earlier chunk than their own: (flags (N,) uint8,
+    indices). The stepper finishes every other particle inside the pair loop, right after its
+    own row (granum.kernels.stepper._pair_forces); these only after all chunks are done."""
+    n = row_start.shape[0] - 1
+    late = np.zeros(n, dtype=np.uint8)
+    for c in range(chunk_rows.shape[0] - 1):
+        end = chunk_rows[c + 1]
+        for i in range(chunk_rows[c], end):
+            # rows are sorted: only a row whose last entry lies beyond the chunk has late ones
+            if row_start[i + 1] > row_start[i] and neighbors[row_start[i + 1] - 1] >= end:
+                for k in range(row_start[i], row_start[i + 1]):
+                    if neighbors[k] >= end:
+                        late[neighbors[k]] = 1
+    return late, np.flatnonzero(late)
+
+
 @njit(parallel=True, cache=True)
 def overlaps_above(position, radius, row_start, neighbors, tolerance):
     """Index pairs (i, j) whose overlap exceeds ``tolerance`` × the smaller radius."""

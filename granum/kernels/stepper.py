@@ -5,25 +5,30 @@ This module is a *template*: it calls ``contact_force``, which the composer
 this file's source in a cached module, so that Numba compiles the chosen laws inline and caches
 the result on disk. Imported on its own it uses a placeholder law (tests of the template).
 
-One step (velocity Verlet; Euler and leapfrog differ only in ``_kick_drift``/``_finish``):
+One step (velocity Verlet; Euler and leapfrog differ only in ``_move_particle``):
 
-1. ``_integrate(start)``: v += F/m dt/2, x += v dt (ω likewise); track the largest displacement
+1. Kick and drift: v += F/m dt/2, x += v dt (ω likewise), tracking the largest displacement
    since the neighbour list was built; moving walls are put at their pose for this step
    (``_pose``: rows of the chunk's motion tables, granum.walls.tables). If the displacement
    exceeds half the skin, return to the host, which rebuilds the lists and resumes the step at 2.
-2. ``_pair_forces``: each chunk of rows of the half neighbour list (each pair once) writes into
-   its own force/torque buffer, Newton's third law applied in place; wall contacts of the chunk's
-   own particles follow. No two chunks write to the same buffer, so there is no race, and the
-   sums are in a fixed order: the same chunk count gives the same numbers. Walls are visited
-   through a per-particle candidate list built with the neighbour list; mesh walls through the
-   triangle grid, one contact per touching feature (``_mesh_forces``, granum.kernels.mesh).
-3. ``_integrate(reduce, finish)``: sum the chunk buffers per particle (zeroing them for the next
-   step), add gravity, then v += F/m dt/2; check the state is finite. Inside a chunk of steps
-   this pass also does step 1 of the next step, so each step reads the particle arrays twice.
+2. ``_pair_forces``: each chunk of rows of the half neighbour list (each pair once, row i lists
+   j > i) writes into its own force/torque buffer, Newton's third law applied in place; wall
+   contacts of the chunk's own particles follow. No two chunks write to the same buffer, so there
+   is no race, and the sums are in a fixed order: the same chunk count gives the same numbers.
+   Walls are visited through a per-particle candidate list built with the neighbour list; mesh
+   walls through the triangle grid, one contact per touching feature (``_mesh_forces``,
+   granum.kernels.mesh).
+3. Once row i is done, particle i has its whole load (unless an earlier chunk lists it: a
+   "late" particle), so the pair loop closes its step right there — the final half kick, the
+   finiteness check, and inside a chunk of steps step 1 of the next step — while its state is in
+   cache. ``_integrate`` then does the same for the late particles, summing the chunk buffers.
+   The first step of a chunk of steps opens with ``_integrate`` over all particles.
 
 The pair loop may contract a*b + c into fused multiply-adds (``fastmath={"contract"}``, ~2 %
-faster on the settled bed); no other fast-math liberty is taken, so NaN checks stay meaningful and
-results stay deterministic for a given machine.
+faster on the settled bed); ``_integrate`` takes the same flag, so that a particle's kick rounds
+alike in both places and a run split into chunks gives the same numbers as one run (tested). No
+other fast-math liberty is taken, so NaN checks stay meaningful and results stay deterministic
+for a given machine.
 
 The contact lever arm is the particle radius (Cundall & Strack 1979), as in the analytic
 rigid-body results of Chung & Ooi (2011) that the validation tests compare against.
@@ -52,70 +57,159 @@ from granum.kernels.walls import wall_contact
 ADVANCE_EXTRAS = ("mesh", "motion")
 
 
-@njit(parallel=True, cache=True)
-def _integrate(reduce, finish, start, integrator, dt, first_leapfrog_step, gravity, position,
-               velocity, angular_velocity, force, torque, mass, inv_mass, inv_inertia,
-               position_at_build, force_buffer, torque_buffer, chunk_max, chunk_bad):
-    """One pass over the particles, fusing up to three jobs (values stay in registers between
-    them; the working set exceeds L2, so every avoided pass over the arrays counts):
+@njit(cache=True, inline="always")
+def _move_particle(i, fx, fy, fz, tx, ty, tz, finish, start, integrator, dt, kick, position,
+                   velocity, angular_velocity, force, torque, inv_mass, inv_inertia,
+                   position_at_build):
+    """Integrate particle i under its total force (fx, fy, fz) and torque (tx, ty, tz).
 
-    ``reduce``: force += Σ other chunks' buffers + m g (chunk 0 wrote into force itself; the
-    buffers are zeroed for the next step);
-    ``finish``: the closing half kick of velocity Verlet, then a finiteness check;
-    ``start``: the next step's kick and drift, with the largest displacement since the build;
-    then force and torque are cleared for the next pair loop. Between chunks of steps (where the
-    host and callbacks look) force and torque hold the full force of the last step.
+    ``finish``: the closing half kick of velocity Verlet; ``start``: the next step's kick and
+    drift. Without ``start`` the totals are stored in force/torque (where the host and
+    callbacks look between chunks of steps); with it they are spent and cleared for the next
+    pair loop to accumulate into. Returns (squared displacement since the list was built,
+    whether the state is finite).
 
     Velocity Verlet (Eqs. 6-8) kicks by half a step on each side of the force evaluation; the two
     half kicks are rounded separately so that a run split into chunks anywhere gives the same
     numbers. Forward Euler (Eqs. 10-11) moves the position with the old velocity, then the
-    velocity. Leapfrog (Eqs. 12-14) kicks the half-step velocity by a full step (half a step on
-    the very first step, to put it at t + dt/2).
+    velocity. Leapfrog (Eqs. 12-14) kicks the half-step velocity by ``kick`` = a full step (half
+    a step on the very first step, to put it at t + dt/2).
     """
-    n = position.shape[0]
-    nbuffers = force_buffer.shape[0]
-    nchunks = chunk_max.shape[0]
-    half = 0.5 * dt
-    kick = half
+    im = inv_mass[i]
+    ii = inv_inertia[i]
+    vx = velocity[i, 0]
+    vy = velocity[i, 1]
+    vz = velocity[i, 2]
+    wx = angular_velocity[i, 0]
+    wy = angular_velocity[i, 1]
+    wz = angular_velocity[i, 2]
+    px = position[i, 0]
+    py = position[i, 1]
+    pz = position[i, 2]
+    finite = True
+    if finish:
+        if integrator == VELOCITY_VERLET:
+            half = 0.5 * dt
+            vx += fx * im * half
+            vy += fy * im * half
+            vz += fz * im * half
+            wx += tx * ii * half
+            wy += ty * ii * half
+            wz += tz * ii * half
+        finite = math.isfinite(px + py + pz + vx + vy + vz + wx + wy + wz + fx + fy + fz)
+    moved = 0.0
+    if start:
+        if integrator == FORWARD_EULER:
+            px += vx * dt
+            py += vy * dt
+            pz += vz * dt
+            vx += fx * im * dt
+            vy += fy * im * dt
+            vz += fz * im * dt
+            wx += tx * ii * dt
+            wy += ty * ii * dt
+            wz += tz * ii * dt
+        else:
+            vx += fx * im * kick
+            vy += fy * im * kick
+            vz += fz * im * kick
+            wx += tx * ii * kick
+            wy += ty * ii * kick
+            wz += tz * ii * kick
+            px += vx * dt
+            py += vy * dt
+            pz += vz * dt
+        position[i, 0] = px
+        position[i, 1] = py
+        position[i, 2] = pz
+        force[i, 0] = 0.0
+        force[i, 1] = 0.0
+        force[i, 2] = 0.0
+        torque[i, 0] = 0.0
+        torque[i, 1] = 0.0
+        torque[i, 2] = 0.0
+        dx = px - position_at_build[i, 0]
+        dy = py - position_at_build[i, 1]
+        dz = pz - position_at_build[i, 2]
+        moved = dx * dx + dy * dy + dz * dz
+    else:
+        force[i, 0] = fx
+        force[i, 1] = fy
+        force[i, 2] = fz
+        torque[i, 0] = tx
+        torque[i, 1] = ty
+        torque[i, 2] = tz
+    if finish or start:
+        velocity[i, 0] = vx
+        velocity[i, 1] = vy
+        velocity[i, 2] = vz
+        angular_velocity[i, 0] = wx
+        angular_velocity[i, 1] = wy
+        angular_velocity[i, 2] = wz
+    return moved, finite
+
+
+@njit(cache=True, inline="always")
+def _kick(integrator, dt, first_leapfrog_step):
+    """The velocity kick of the opening half of a step (see ``_move_particle``)."""
     if integrator == LEAPFROG and not first_leapfrog_step:
-        kick = dt
-    verlet = integrator == VELOCITY_VERLET
-    euler = integrator == FORWARD_EULER
+        return dt
+    return 0.5 * dt
+
+
+@njit(cache=True, inline="always")
+def _reduced_load(i, gravity, force, torque, mass, force_buffer, torque_buffer):
+    """force/torque of i plus every chunk buffer's share (zeroing the buffers) plus m g."""
+    m = mass[i]
+    fx = force[i, 0] + m * gravity[0]
+    fy = force[i, 1] + m * gravity[1]
+    fz = force[i, 2] + m * gravity[2]
+    tx = torque[i, 0]
+    ty = torque[i, 1]
+    tz = torque[i, 2]
+    for b in range(force_buffer.shape[0]):
+        fx += force_buffer[b, i, 0]
+        fy += force_buffer[b, i, 1]
+        fz += force_buffer[b, i, 2]
+        tx += torque_buffer[b, i, 0]
+        ty += torque_buffer[b, i, 1]
+        tz += torque_buffer[b, i, 2]
+        force_buffer[b, i, 0] = 0.0
+        force_buffer[b, i, 1] = 0.0
+        force_buffer[b, i, 2] = 0.0
+        torque_buffer[b, i, 0] = 0.0
+        torque_buffer[b, i, 1] = 0.0
+        torque_buffer[b, i, 2] = 0.0
+    return fx, fy, fz, tx, ty, tz
+
+
+@njit(parallel=True, cache=True, fastmath={"contract"})
+def _integrate(reduce, finish, start, integrator, dt, first_leapfrog_step, gravity, position,
+               velocity, angular_velocity, force, torque, mass, inv_mass, inv_inertia,
+               position_at_build, force_buffer, torque_buffer, chunk_max, chunk_bad, subset):
+    """One pass over the particles (all, or the indices in ``subset`` when it is not empty),
+    fusing up to three jobs (values stay in registers between them):
+
+    ``reduce``: the total load (``_reduced_load``: force/torque + the chunk buffers + m g;
+    chunk 0 wrote into force itself); ``finish`` and ``start`` as in ``_move_particle``.
+    Each chunk of particles records its largest squared displacement and its first non-finite
+    particle; with a ``subset`` these are merged into the values already there (the late
+    particles of a fused pair loop, see ``_pair_forces``).
+    """
+    every = subset.shape[0] == 0
+    n = position.shape[0] if every else subset.shape[0]
+    nchunks = chunk_max.shape[0]
+    kick = _kick(integrator, dt, first_leapfrog_step)
     for c in prange(nchunks):
         lo = (n * c) // nchunks
         hi = (n * (c + 1)) // nchunks
-        bad = -1
-        largest = 0.0
-        for i in range(lo, hi):
-            im = inv_mass[i]
-            ii = inv_inertia[i]
+        bad = -1 if every else chunk_bad[c]
+        largest = 0.0 if every else chunk_max[c]
+        for q in range(lo, hi):
+            i = q if every else subset[q]
             if reduce:
-                m = mass[i]
-                fx = force[i, 0] + m * gravity[0]
-                fy = force[i, 1] + m * gravity[1]
-                fz = force[i, 2] + m * gravity[2]
-                tx = torque[i, 0]
-                ty = torque[i, 1]
-                tz = torque[i, 2]
-                for b in range(nbuffers):
-                    fx += force_buffer[b, i, 0]
-                    fy += force_buffer[b, i, 1]
-                    fz += force_buffer[b, i, 2]
-                    tx += torque_buffer[b, i, 0]
-                    ty += torque_buffer[b, i, 1]
-                    tz += torque_buffer[b, i, 2]
-                    force_buffer[b, i, 0] = 0.0
-                    force_buffer[b, i, 1] = 0.0
-                    force_buffer[b, i, 2] = 0.0
-                    torque_buffer[b, i, 0] = 0.0
-                    torque_buffer[b, i, 1] = 0.0
-                    torque_buffer[b, i, 2] = 0.0
-                force[i, 0] = fx
-                force[i, 1] = fy
-                force[i, 2] = fz
-                torque[i, 0] = tx
-                torque[i, 1] = ty
-                torque[i, 2] = tz
+                fx, fy, fz, tx, ty, tz = _reduced_load(i, gravity, force, torque, mass,
+                                                       force_buffer, torque_buffer)
             else:
                 fx = force[i, 0]
                 fy = force[i, 1]
@@ -123,71 +217,14 @@ def _integrate(reduce, finish, start, integrator, dt, first_leapfrog_step, gravi
                 tx = torque[i, 0]
                 ty = torque[i, 1]
                 tz = torque[i, 2]
-            vx = velocity[i, 0]
-            vy = velocity[i, 1]
-            vz = velocity[i, 2]
-            wx = angular_velocity[i, 0]
-            wy = angular_velocity[i, 1]
-            wz = angular_velocity[i, 2]
-            px = position[i, 0]
-            py = position[i, 1]
-            pz = position[i, 2]
-            if finish:
-                if verlet:
-                    vx += fx * im * half
-                    vy += fy * im * half
-                    vz += fz * im * half
-                    wx += tx * ii * half
-                    wy += ty * ii * half
-                    wz += tz * ii * half
-                if bad < 0:
-                    if not math.isfinite(px + py + pz + vx + vy + vz + wx + wy + wz + fx + fy
-                                         + fz):
-                        bad = i
-            if start:
-                if euler:
-                    px += vx * dt
-                    py += vy * dt
-                    pz += vz * dt
-                    vx += fx * im * dt
-                    vy += fy * im * dt
-                    vz += fz * im * dt
-                    wx += tx * ii * dt
-                    wy += ty * ii * dt
-                    wz += tz * ii * dt
-                else:
-                    vx += fx * im * kick
-                    vy += fy * im * kick
-                    vz += fz * im * kick
-                    wx += tx * ii * kick
-                    wy += ty * ii * kick
-                    wz += tz * ii * kick
-                    px += vx * dt
-                    py += vy * dt
-                    pz += vz * dt
-                position[i, 0] = px
-                position[i, 1] = py
-                position[i, 2] = pz
-                # the force of this step is spent: clear it for the pair loop to accumulate into
-                force[i, 0] = 0.0
-                force[i, 1] = 0.0
-                force[i, 2] = 0.0
-                torque[i, 0] = 0.0
-                torque[i, 1] = 0.0
-                torque[i, 2] = 0.0
-                dx = px - position_at_build[i, 0]
-                dy = py - position_at_build[i, 1]
-                dz = pz - position_at_build[i, 2]
-                moved = dx * dx + dy * dy + dz * dz
-                if moved > largest:
-                    largest = moved
-            if finish or start:
-                velocity[i, 0] = vx
-                velocity[i, 1] = vy
-                velocity[i, 2] = vz
-                angular_velocity[i, 0] = wx
-                angular_velocity[i, 1] = wy
-                angular_velocity[i, 2] = wz
+            moved, finite = _move_particle(i, fx, fy, fz, tx, ty, tz, finish, start,
+                                           integrator, dt, kick, position, velocity,
+                                           angular_velocity, force, torque, inv_mass,
+                                           inv_inertia, position_at_build)
+            if moved > largest:
+                largest = moved
+            if not finite and (bad < 0 or i < bad):
+                bad = i
         chunk_max[c] = largest
         chunk_bad[c] = bad
 
@@ -248,8 +285,21 @@ def _pair_forces(dt, position, velocity, angular_velocity, force, torque, radius
                  row_start, neighbors, history, touching, chunk_rows, pair_props,
                  wall_kind, wall_geometry, wall_motion, wall_material,
                  wall_row_start, wall_index, wall_history, wall_touching,
-                 force_buffer, torque_buffer, wall_buffer, chunk_contacts, mesh):
+                 force_buffer, torque_buffer, wall_buffer, chunk_contacts, mesh,
+                 fuse, start, integrator, gravity, inv_mass, inv_inertia, position_at_build,
+                 late, chunk_max, chunk_bad):
+    """Pair and wall forces of each chunk of rows; with ``fuse`` also the end of the step.
+
+    Row i lists only j > i, so once a chunk has done row i, particle i has its whole load —
+    unless an earlier chunk lists it too (``late[i]``, particles near the chunk boundaries,
+    finished afterwards by ``_integrate`` over ``late``). The others are integrated right
+    there (``_move_particle``: finish, and ``start`` the next step), while their state is still
+    in cache: this spares a pass over all particle arrays per step (measured: ~0.25 ms of ~0.9
+    ms per step on the 20,000-sphere bed). Nothing reads particle i after its row in this step:
+    later rows list only larger indices, and other chunks only late particles.
+    """
     nchunks = chunk_rows.shape[0] - 1
+    kick = _kick(integrator, dt, False)
     nwalls = wall_kind.shape[0]
     has_mesh = mesh[0].shape[0] > 0
     # without long-range laws (the common case) the cut-off is r_i + r_j and the material of j
@@ -269,6 +319,8 @@ def _pair_forces(dt, position, velocity, angular_velocity, force, torque, radius
             for a in range(6):
                 wbuf[w, a] = 0.0
         contacts = 0
+        largest = 0.0
+        bad = -1
         for i in range(chunk_rows[c], chunk_rows[c + 1]):
             xi = position[i, 0]
             yi = position[i, 1]
@@ -371,13 +423,36 @@ def _pair_forces(dt, position, velocity, angular_velocity, force, torque, radius
                 tiy += mty
                 tiz += mtz
                 contacts += touched
-            fbuf[i, 0] += fix
-            fbuf[i, 1] += fiy
-            fbuf[i, 2] += fiz
-            tbuf[i, 0] += tix
-            tbuf[i, 1] += tiy
-            tbuf[i, 2] += tiz
+            if fuse and not late[i]:
+                fix += fbuf[i, 0] + mi * gravity[0]
+                fiy += fbuf[i, 1] + mi * gravity[1]
+                fiz += fbuf[i, 2] + mi * gravity[2]
+                tix += tbuf[i, 0]
+                tiy += tbuf[i, 1]
+                tiz += tbuf[i, 2]
+                if c > 0:  # chunk 0's buffer is force itself, which _move_particle sets
+                    for a in range(3):
+                        fbuf[i, a] = 0.0
+                        tbuf[i, a] = 0.0
+                moved, finite = _move_particle(i, fix, fiy, fiz, tix, tiy, tiz, True, start,
+                                               integrator, dt, kick, position, velocity,
+                                               angular_velocity, force, torque, inv_mass,
+                                               inv_inertia, position_at_build)
+                if moved > largest:
+                    largest = moved
+                if not finite and bad < 0:
+                    bad = i
+            else:
+                fbuf[i, 0] += fix
+                fbuf[i, 1] += fiy
+                fbuf[i, 2] += fiz
+                tbuf[i, 0] += tix
+                tbuf[i, 1] += tiy
+                tbuf[i, 2] += tiz
         chunk_contacts[c] = contacts
+        if fuse:
+            chunk_max[c] = largest
+            chunk_bad[c] = bad
 
 
 @njit(cache=True)
@@ -457,7 +532,7 @@ def _first_bad(chunk_bad):
 def advance(n_steps, resume_after_drift, first_leapfrog_step, integrator, dt, gravity,
             position, velocity, angular_velocity, force, torque, radius, mass, inv_mass,
             inv_inertia, material, position_at_build, half_skin,
-            row_start, neighbors, history, touching, chunk_rows, pair_props,
+            row_start, neighbors, history, touching, chunk_rows, late, late_list, pair_props,
             wall_kind, wall_geometry, wall_motion, wall_material,
             wall_row_start, wall_index, wall_history, wall_touching, wall_load,
             force_buffer, torque_buffer, wall_buffer, chunk_max, chunk_contacts, chunk_bad,
@@ -471,8 +546,8 @@ def advance(n_steps, resume_after_drift, first_leapfrog_step, integrator, dt, gr
     a particle moved more than half the skin (the next step has started: positions are drifted,
     forces not yet computed; rebuild and call again with ``resume_after_drift=True``);
     ``STATUS_NAN`` with the index of a particle whose state is not finite. ``steps_done`` counts
-    completed steps. The closing half of one step and the opening half of the next run in one
-    fused pass over the particles.
+    completed steps. The closing half of one step and the opening half of the next run inside
+    the pair loop (``_pair_forces`` with ``fuse``), then for the ``late_list`` particles.
     """
     limit = half_skin * half_skin
     if n_steps <= 0:
@@ -484,21 +559,26 @@ def advance(n_steps, resume_after_drift, first_leapfrog_step, integrator, dt, gr
     if not resume_after_drift:
         _integrate(False, False, True, integrator, dt, first_leapfrog_step, gravity, position,
                    velocity, angular_velocity, force, torque, mass, inv_mass, inv_inertia,
-                   position_at_build, force_buffer, torque_buffer, chunk_max, chunk_bad)
+                   position_at_build, force_buffer, torque_buffer, chunk_max, chunk_bad,
+                   late_list[:0])
         _pose(0, motion, moving, wall_kind, wall_geometry, wall_motion, mesh)
         if chunk_max.max() > limit:
             return 0, STATUS_REBUILD, -1
     for step in range(n_steps):
+        last = step == n_steps - 1
         _pair_forces(dt, position, velocity, angular_velocity, force, torque, radius, mass,
                      material,
                      row_start, neighbors, history, touching, chunk_rows, pair_props,
                      wall_kind, wall_geometry, wall_motion, wall_material,
                      wall_row_start, wall_index, wall_history, wall_touching,
-                     force_buffer, torque_buffer, wall_buffer, chunk_contacts, mesh)
-        last = step == n_steps - 1
-        _integrate(True, True, not last, integrator, dt, False, gravity, position, velocity,
-                   angular_velocity, force, torque, mass, inv_mass, inv_inertia,
-                   position_at_build, force_buffer, torque_buffer, chunk_max, chunk_bad)
+                     force_buffer, torque_buffer, wall_buffer, chunk_contacts, mesh, True,
+                     not last, integrator, gravity, inv_mass, inv_inertia, position_at_build,
+                     late, chunk_max, chunk_bad)
+        if late_list.shape[0] > 0:
+            _integrate(True, True, not last, integrator, dt, False, gravity, position,
+                       velocity, angular_velocity, force, torque, mass, inv_mass, inv_inertia,
+                       position_at_build, force_buffer, torque_buffer, chunk_max, chunk_bad,
+                       late_list)
         if not last:
             _pose(step + 1, motion, moving, wall_kind, wall_geometry, wall_motion, mesh)
         _sum_wall_loads(wall_buffer, wall_load)
@@ -513,8 +593,8 @@ def advance(n_steps, resume_after_drift, first_leapfrog_step, integrator, dt, gr
 @njit(cache=True)
 def compute_forces(dt, gravity, position, velocity, angular_velocity, force, torque, radius,
                    mass, inv_mass, inv_inertia, material,
-                   row_start, neighbors, history, touching, chunk_rows, pair_props,
-                   wall_kind, wall_geometry, wall_motion, wall_material,
+                   row_start, neighbors, history, touching, chunk_rows, late, late_list,
+                   pair_props, wall_kind, wall_geometry, wall_motion, wall_material,
                    wall_row_start, wall_index, wall_history, wall_touching, wall_load,
                    force_buffer, torque_buffer, wall_buffer, chunk_max, chunk_contacts,
                    chunk_bad, mesh, motion):
@@ -525,10 +605,12 @@ def compute_forces(dt, gravity, position, velocity, angular_velocity, force, tor
                  row_start, neighbors, history, touching, chunk_rows, pair_props,
                  wall_kind, wall_geometry, wall_motion, wall_material,
                  wall_row_start, wall_index, wall_history, wall_touching,
-                 force_buffer, torque_buffer, wall_buffer, chunk_contacts, mesh)
+                 force_buffer, torque_buffer, wall_buffer, chunk_contacts, mesh, False, False,
+                 VELOCITY_VERLET, gravity, inv_mass, inv_inertia, position, late, chunk_max,
+                 chunk_bad)
     _integrate(True, False, False, VELOCITY_VERLET, dt, False, gravity, position, velocity,
                angular_velocity, force, torque, mass, inv_mass, inv_inertia, position, force_buffer,
-               torque_buffer, chunk_max, chunk_bad)
+               torque_buffer, chunk_max, chunk_bad, late_list[:0])
     _sum_wall_loads(wall_buffer, wall_load)
 
 
