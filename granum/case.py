@@ -16,22 +16,33 @@ top-level scalars         ``granum.Simulation(domain=, gravity=, dt=, integrator
 ``interactions[]``        ``sim.set_interaction(first, second, restitution=, ..., contact=)``
 ``walls[]``               ``type: plane`` → ``sim.add_wall(granum.PlaneWall(point, normal,
                           material))``; ``cylinder`` → ``granum.CylinderWall(...)``;
-                          ``box`` → ``sim.add_walls(granum.box_walls(...))``
+                          ``box`` → ``sim.add_walls(granum.box_walls(...))``; ``mesh`` →
+                          ``granum.MeshWall(mesh, material, ...)``, ``mesh`` a file
+                          (``read_mesh(path, scale)``) or a part (``granum.walls.parts``)
+``walls[].motion``        ``wall.motion = make_motion(spec)`` (``granum.walls.motion``; a list
+                          composes); ``velocity``, ``angular_velocity``: surface velocity
 ``particles[]``           ``type: random`` → ``sim.fill_random(...)``; ``lattice`` →
                           ``sim.fill_lattice(...)``; ``explicit`` → ``sim.add_particles(...)``
+``factories[]``           ``sim.add_factory(granum.Factory(region, material, radius, ...))``,
+                          ``region`` via ``make_region``
+``outlets[]``             ``sim.add_outlet(granum.Outlet(region, delete, interval, start))``
 ``run``                   ``sim.run(steps=)`` / ``sim.run(until=)`` (via :class:`granum.Runner`)
 ``outputs[]``             ``sim.add_output(granum.io.<Writer>(every=, ...))``, ``type`` names
                           the writer
 ========================  ==================================================================
 
-Materials are referred to by name. Contact-law parameters, size distributions and writers are
+Walls, motions, regions, factories and outlets keep the arguments they were made with
+(:func:`granum.recording.keeps_arguments`; a mesh its ``source``), which
+:func:`simulation_to_case` writes back. Materials are referred to by name. Contact-law
+parameters, size distributions and writers are
 read from their registries (:mod:`granum.models.contact.base`, :mod:`granum.distributions`,
 :mod:`granum.io`), so a new law, distribution or writer appears in the schema by itself.
 
 Validation runs in three stages, each error naming the key path (``walls[2].radius``), the value
 and what is allowed: (1) the pydantic schema (types, ranges, unknown keys with a "did you mean",
-missing keys); (2) cross-checks (material names, fill regions inside the domain, law and
-distribution parameters, the time step against the Rayleigh limit, ...); (3) building the
+missing keys); (2) cross-checks (material names, fill and factory regions inside the domain, law
+and distribution parameters, mesh files that exist and can be read, part and motion arguments,
+the time step against the Rayleigh limit, ...); (3) building the
 objects, any remaining engine error reported at the entry that raised it.
 """
 
@@ -123,6 +134,11 @@ def _field(description: str, default=..., **constraints):
     return Field(default, description=description, **constraints)
 
 
+def _union(members):
+    """``members[0] | members[1] | ...`` (a Union built at run time)."""
+    return functools.reduce(operator.or_, members)
+
+
 class _Spec(BaseModel):
     model_config = STRICT
 
@@ -155,7 +171,198 @@ class DefaultInteractionSpec(_Spec):
                                      0.0, ge=0.0, allow_inf_nan=False)
 
 
-class PlaneSpec(_Spec):
+# -- wall motion, mesh sources, regions, outlets: models made from the API's signatures -------
+# Each model's keys are the parameters of the call it stands for (defaults from the signature),
+# so an argument added to the API without a schema type below fails when this module loads.
+Positive = Annotated[float, Field(gt=0.0, allow_inf_nan=False)]
+NonNegative = Annotated[float, Field(ge=0.0, allow_inf_nan=False)]
+Whole = Annotated[int, Field(ge=1)]
+Divisions = tuple[Whole, Whole]
+
+# (schema type, description) of an argument: by owner first, then by name alone
+_COMMON_ARGUMENTS: dict[str, tuple] = {
+    "center": (Vector3, "centre (m)"),
+    "normal": (Vector3, "normal direction (any length > 0)"),
+    "axis": (Vector3, "axis direction (any length > 0)"),
+    "base": (Vector3, "centre of the base circle, on the axis (m)"),
+    "lower": (Vector3, "lower corner (m)"),
+    "upper": (Vector3, "upper corner (m), each coordinate above lower's"),
+    "radius": (Positive, "radius (m)"),
+    "length": (Positive, "length along the axis (m)"),
+    "height": (Positive, "height along the axis (m)"),
+    "segments": (Annotated[int, Field(ge=3)], "triangles around the circumference"),
+    "divisions": (Whole | None, "divisions along the axis; null: about square triangles"),
+    "start": (Finite, "start time (s); before it the wall rests in its reference pose"),
+    "stop": (Finite | None, "stop time (s), after start: the wall stays where it is; null: "
+                            "never"),
+    "point": (Vector3, "a point on the rotation axis (m)"),
+}
+_ARGUMENTS: dict[str, dict[str, tuple]] = {
+    "plate": {"origin": (Vector3, "a corner (m)"),
+              "u": (Vector3, "first edge from origin (m)"),
+              "v": (Vector3, "second edge from origin (m), not parallel to u; normal u × v"),
+              "divisions": (Divisions, "triangle pairs along u and v")},
+    "rectangle": {"size": (tuple[Positive, Positive], "side lengths (m)"),
+                  "divisions": (Divisions, "triangle pairs along each side"),
+                  "up": (Vector3 | None, "direction of the second side (null: any)")},
+    "box": {"divisions": (Whole, "divisions of each side of each face"),
+            "open_top": (bool, "leave out the top face (z = upper)")},
+    "disc": {"inner_radius": (NonNegative, "radius of a central hole (m), below radius; 0: "
+                                           "none"),
+             "rings": (Whole | None, "radial divisions; null: about square triangles")},
+    "cone": {"radius_base": (NonNegative, "radius at base (m)"),
+             "radius_top": (NonNegative, "radius at base + height × axis (m); not both 0")},
+    "cylinder": {"caps": (bool, "close both ends with discs")},
+    "drum": {"center": (Vector3, "centre of the drum, midway along the axis (m)")},
+    "hopper": {"orifice_diameter": (Positive, "diameter of the orifice (m)"),
+               "top_diameter": (Positive, "diameter at the top of the cone (m), above "
+                                          "orifice_diameter"),
+               "cone_height": (Positive, "height of the cone (m)"),
+               "cylinder_height": (NonNegative, "height of a vertical section above the cone "
+                                                "(m); 0: none"),
+               "center": (Vector3, "centre of the orifice (m)"),
+               "axis": (Vector3, "direction in which the hopper opens")},
+    "flat_bottom_hopper": {"diameter": (Positive, "inner diameter (m)"),
+                           "height": (Positive, "height of the wall (m)"),
+                           "orifice_diameter": (Positive, "diameter of the central orifice (m), "
+                                                          "below diameter"),
+                           "center": (Vector3, "centre of the floor (m); the wall rises along "
+                                               "+z")},
+    "chute": {"origin": (Vector3, "middle of the floor's upper edge (m)"),
+              "length": (Positive, "floor length (m)"), "width": (Positive, "floor width (m)"),
+              "angle": (Annotated[float, Field(ge=0.0, lt=90.0)],
+                        "inclination below horizontal (degrees)"),
+              "side_height": (NonNegative, "height of the vertical sides (m); 0: none"),
+              "direction": (Vector3, "horizontal direction of descent"),
+              "divisions": (Divisions, "triangle pairs along and across the floor")},
+    "translation": {"velocity": (Vector3, "velocity (m/s)")},
+    "rotation": {"axis": (Vector3, "direction of the rotation axis (right-hand rule)"),
+                 "angular_velocity": (Finite | None, "angular velocity (rad/s); or give rpm"),
+                 "rpm": (Finite | None, "revolutions per minute, instead of angular_velocity")},
+    "vibration": {"direction": (Vector3, "direction of the stroke"),
+                  "amplitude": (Positive, "amplitude (m)"),
+                  "frequency": (Positive, "frequency (Hz)"),
+                  "phase": (Finite, "phase (rad); the wall starts from its reference position")},
+    "table": {"times": (Annotated[list[Finite], Field(min_length=2)],
+                        "times from start (s), strictly increasing"),
+              "positions": (list[Vector3] | None, "displacement at each time (m); null: none"),
+              "rotations": (list[Vector3] | None, "orientation at each time as a rotation "
+                                                  "vector (axis × angle, rad); null: none"),
+              "point": (Vector3, "centre of the rotations, in the reference frame (m)")},
+    "box region": {"lower": (Vector3, "lower corner (m), inside the domain for a factory")},
+    "cylinder region": {},
+    "outlet": {"delete": (Literal["inside", "outside"], "delete the particles whose centre is "
+                                                        "inside the region, or outside it"),
+               "interval": (Positive, "seconds between checks (s)"),
+               "start": (Finite, "time of the first check (s)")},
+    "factory": {"rate": (Positive | None, "particles per second; or mass_rate"),
+                "mass_rate": (Positive | None, "kilograms per second (kg/s); or rate"),
+                "velocity": (Vector3, "initial velocity of the particles (m/s)"),
+                "start": (Finite, "time of the first insertion (s)"),
+                "stop": (Finite | None, "time after which nothing is inserted (s); null: never"),
+                "interval": (Positive, "seconds between insertions (s)"),
+                "total": (Annotated[int, Field(ge=0)] | None, "stop after this many particles; "
+                                                             "null: no limit"),
+                "total_mass": (Positive | None, "stop after this mass (kg); null: no limit"),
+                "on_shortfall": (Literal["raise", "warn"], "when a batch does not fit: raise, "
+                                                           "or warn and carry the rest over"),
+                "seed": (int | None, "seed of this factory; null: derived from the case seed"),
+                "max_attempts": (Whole, "random placement tries per particle")},
+    "mesh wall": {"center": (Vector3 | None, "reference point (m): torque about it; null: the "
+                                             "surface's area centroid"),
+                  "torque_point": (Vector3 | None, "point moving with the wall about which the "
+                                                   "load history reports torque (m); null: "
+                                                   "center"),
+                  "repair": (bool, "drop degenerate and duplicated triangles and fix the "
+                                   "winding instead of refusing the mesh"),
+                  "label": (str | None, "a name for output and messages")},
+}
+
+
+def _argument(owner: str, name: str) -> tuple:
+    entry = _ARGUMENTS[owner].get(name) or _COMMON_ARGUMENTS.get(name)
+    if entry is None:
+        raise TypeError(f"granum.case has no schema type for argument {name!r} of {owner}: add "
+                        "it to _ARGUMENTS")
+    return entry
+
+
+def _summary(obj) -> str:
+    """The first paragraph of a docstring, on one line."""
+    return " ".join((obj.__doc__ or "").strip().split("\n\n")[0].split())
+
+
+def _signature_model(model_name: str, function, owner: str, summary: str, tag=None,
+                     fields: dict | None = None):
+    """A strict model whose keys are ``function``'s parameters (``fields`` replaces or adds
+    some), after the tag ``(key, value)`` of a tagged union."""
+    out: dict[str, Any] = {}
+    if tag is not None:
+        out[tag[0]] = (Literal[tag[1]], Field(description=summary))
+    fields = dict(fields or {})
+    for parameter in inspect.signature(function).parameters.values():
+        if parameter.name == "self":
+            continue
+        if parameter.name in fields:
+            out[parameter.name] = fields.pop(parameter.name)
+            continue
+        annotation, description = _argument(owner, parameter.name)
+        default = ... if parameter.default is inspect.Parameter.empty else parameter.default
+        out[parameter.name] = (annotation, Field(default, description=description))
+    out.update(fields)
+    model = create_model(model_name, __config__=STRICT, __doc__=summary, **out)
+    model.__granum_class__ = function
+    return model
+
+
+def _title(name: str) -> str:
+    return "".join(part.title() for part in re.split(r"[_\W]+", name))
+
+
+def _motion_models():
+    from .walls.motion import MOTIONS
+
+    return [_signature_model(f"Motion{_title(name)}", cls.__init__, name, _summary(cls),
+                             tag=("motion", name))
+            for name, cls in MOTIONS.items() if name != "composed"]
+
+
+MOTION_MODELS = _motion_models()
+SingleMotion = Annotated[_union(MOTION_MODELS), Field(discriminator="motion")]
+
+
+def _motion_shape(value):
+    if isinstance(value, (dict, BaseModel)):  # a model when a validated case is dumped
+        return "single"
+    if isinstance(value, list):
+        return "composed"
+    return None
+
+
+MotionType = Union[Annotated[Union[  # noqa: UP007 - Annotated members need the Union form
+    Annotated[SingleMotion, Tag("single")],
+    Annotated[list[SingleMotion], Field(min_length=1), Tag("composed")]],
+    Discriminator(_motion_shape, custom_error_type="granum_motion",
+                  custom_error_message="a motion or a list of motions")], None]
+
+_WALL_MOTION_FIELDS = {
+    "motion": (MotionType, _field(
+        "prescribed motion (granum.walls.motion): {motion: translation|rotation|vibration|"
+        "table, ...}, or a list of them applied one after another (Composed); null: fixed",
+        None)),
+    "velocity": (Vector3, _field("surface velocity (m/s) of a wall without motion (a belt): "
+                                 "it moves nothing", (0.0, 0.0, 0.0))),
+    "angular_velocity": (Vector3, _field("surface angular velocity (rad/s) about the wall's "
+                                         "centre, of a wall without motion", (0.0, 0.0, 0.0))),
+}
+
+
+def _with_motion(cls):
+    """``cls`` with the keys every wall has: motion and surface velocity (after its own)."""
+    return create_model(cls.__name__, __base__=cls, __doc__=cls.__doc__, **_WALL_MOTION_FIELDS)
+
+
+class _PlaneSpec(_Spec):
     """An infinite one-sided plane (``granum.PlaneWall``)."""
 
     type: Literal["plane"]
@@ -164,7 +371,7 @@ class PlaneSpec(_Spec):
     material: str = _field("name of the wall's material")
 
 
-class CylinderSpec(_Spec):
+class _CylinderSpec(_Spec):
     """The lateral surface of a finite cylinder (``granum.CylinderWall``); close the ends with
     planes."""
 
@@ -178,8 +385,9 @@ class CylinderSpec(_Spec):
                          "(a shaft)", True)
 
 
-class BoxSpec(_Spec):
-    """Six inward-facing planes bounding [lower, upper] (``granum.box_walls``)."""
+class _BoxSpec(_Spec):
+    """Six inward-facing planes bounding [lower, upper] (``granum.box_walls``), moving together
+    when given a motion."""
 
     type: Literal["box"]
     lower: Vector3 = _field("lower corner (m)")
@@ -188,7 +396,86 @@ class BoxSpec(_Spec):
     open_top: bool = _field("leave out the top plane (z = upper)", False)
 
 
-WallSpec = Annotated[PlaneSpec | CylinderSpec | BoxSpec, Field(discriminator="type")]
+PlaneSpec = _with_motion(_PlaneSpec)
+CylinderSpec = _with_motion(_CylinderSpec)
+BoxSpec = _with_motion(_BoxSpec)
+
+
+class MeshFileSpec(_Spec):
+    """A mesh read from an STL or OBJ file (``granum.read_mesh(path, scale)``)."""
+
+    file: str = _field("path of the file; a relative path is relative to the case file's "
+                       "folder")
+    scale: float = _field("factor converting the file's units to m (0.001 for mm)", 1.0, gt=0.0,
+                          allow_inf_nan=False)
+
+
+def _part_models():
+    from .walls.parts import PARTS
+
+    return [_signature_model(f"Part{_title(name)}", function, name, _summary(function),
+                             tag=("part", name)) for name, function in PARTS.items()]
+
+
+PART_MODELS = _part_models()
+
+
+def _mesh_source(value):
+    from .walls.parts import PARTS
+
+    if isinstance(value, BaseModel):  # a validated case being dumped
+        return getattr(value, "part", "from_file")
+    if not isinstance(value, dict):
+        return None
+    if "file" in value:
+        return "from_file"
+    return value.get("part") if value.get("part") in PARTS else None
+
+
+MeshSource = Annotated[Union[  # noqa: UP007 - Annotated members need the Union form
+    Annotated[MeshFileSpec, Tag("from_file")],
+    *[Annotated[m, Tag(m.model_fields["part"].annotation.__args__[0])] for m in PART_MODELS]],
+    Discriminator(_mesh_source, custom_error_type="granum_mesh",
+                  custom_error_message="a mesh file or a part")]
+
+
+def _mesh_wall_model():
+    from .walls.mesh import MeshWall
+
+    return _signature_model("MeshSpec", MeshWall.__init__, "mesh wall", _summary(MeshWall)
+                            + " (``granum.walls.mesh``).", tag=("type", "mesh"), fields={
+        "mesh": (MeshSource, _field("the triangles: {file: path, scale: 1} (an STL/OBJ file) "
+                                    "or {part: name, ...} (granum.walls.parts)")),
+        "material": (str, _field("name of the wall's material")),
+        **_WALL_MOTION_FIELDS})
+
+
+MeshSpec = _mesh_wall_model()
+WallSpec = Annotated[PlaneSpec | CylinderSpec | BoxSpec | MeshSpec, Field(discriminator="type")]
+
+
+def _region_models():
+    from .insertion.region import BoxRegion, CylinderRegion
+
+    return [_signature_model(f"Region{_title(cls.name)}", cls.__init__, f"{cls.name} region",
+                             _summary(cls), tag=("region", cls.name))
+            for cls in (BoxRegion, CylinderRegion)]
+
+
+REGION_MODELS = _region_models()
+RegionType = Annotated[_union(REGION_MODELS), Field(discriminator="region")]
+_REGION_FIELD = (RegionType, _field("{region: box, lower, upper} or {region: cylinder, base, "
+                                    "axis, radius, height} (granum.insertion.make_region)"))
+
+
+def _outlet_model():
+    from .insertion.outlet import Outlet
+
+    return _signature_model("OutletSpec", Outlet.__init__, "outlet", _summary(Outlet),
+                            fields={"region": _REGION_FIELD})
+
+
+OutletSpec = _outlet_model()
 
 
 class RunSpec(_Spec):
@@ -196,11 +483,6 @@ class RunSpec(_Spec):
 
     steps: int | None = _field("number of steps from the start (step 0)", None, ge=0)
     until: float | None = _field("simulated end time (s)", None, gt=0.0, allow_inf_nan=False)
-
-
-def _union(members):
-    """``members[0] | members[1] | ...`` (a Union built at run time)."""
-    return functools.reduce(operator.or_, members)
 
 
 def _python_type(hint):
@@ -272,6 +554,8 @@ def _law_union(kind: str):
 
 
 def _radius_tag(value):
+    if isinstance(value, BaseModel):  # a validated case being dumped
+        return value.distribution
     if isinstance(value, bool):
         return None
     if isinstance(value, (int, float)):
@@ -442,6 +726,14 @@ class _Schema:
                                                    ge=0.0, allow_inf_nan=False)),
             contact=(self.contact | None, _field("contact model of this pair; null: the "
                                                  "simulation's", None)))
+        from .insertion.factory import Factory
+
+        self.factory = _signature_model(
+            "FactorySpec", Factory.__init__, "factory",
+            _summary(inspect.getmodule(Factory)), fields={
+                "region": _REGION_FIELD,
+                "material": (str, _field("name of the particles' material")),
+                "radius": (radius, _field("radius (m) or size distribution of radii"))})
         self.writers = _writer_models()
         output = Annotated[_union(self.writers), Field(discriminator="type")] if len(
             self.writers) > 1 else self.writers[0]
@@ -470,6 +762,10 @@ class _Schema:
             walls=(list[WallSpec], _field("walls (sim.add_wall, sim.add_walls)", [])),
             particles=(list[self.particles], _field("particles: fills and explicit spheres, "
                                                     "applied in order", [])),
+            factories=(list[self.factory], _field("particles inserted during the run "
+                                                  "(sim.add_factory)", [])),
+            outlets=(list[OutletSpec], _field("regions deleting the particles that reach them "
+                                              "(sim.add_outlet)", [])),
             run=(RunSpec | None, _field("run length (sim.run)", None)),
             outputs=(list[output], _field("writers with their schedules (sim.add_output)", [])),
         )
@@ -503,7 +799,9 @@ def schema() -> _Schema:
 
 
 # -- pydantic errors → issues ---------------------------------------------------------------
-_TAG_KEYS = ("type", "law", "distribution")
+_TAG_KEYS = ("type", "law", "distribution", "motion", "part", "region")
+# tags of unions told apart by a value's shape: never keys of a case
+_SHAPE_TAGS = ("number", "single", "composed", "from_file")
 
 
 def _unwrap(annotation):
@@ -524,6 +822,8 @@ def _unwrap(annotation):
 
 def _member_with_tag(annotation, tag):
     for member in typing.get_args(annotation):
+        if any(isinstance(m, Tag) and m.tag == tag for m in getattr(member, "__metadata__", ())):
+            return _unwrap(member)
         member = _unwrap(member)
         if isinstance(member, type) and issubclass(member, BaseModel):
             for key in _TAG_KEYS:
@@ -569,38 +869,46 @@ def _models_at(root, loc) -> list:
     return [_unwrap(a) for a in current]
 
 
-def _path(data, loc) -> tuple[str, list]:
-    """The key path of a pydantic ``loc`` with union tags removed, and the cleaned loc."""
+def _path(data, loc) -> tuple[str, list, list]:
+    """The key path of a pydantic ``loc`` with union tags removed, the loc with them (to walk
+    the schema) and without them (to walk the data)."""
     parts: list[str] = []
     clean: list = []
+    keys: list = []
     node = data
+    fresh = True  # node was just entered: a union's tag may come first
     for element in loc:
         if isinstance(element, int):
             parts.append(f"[{element}]")
             clean.append(element)
+            keys.append(element)
             node = node[element] if isinstance(node, (list, tuple)) and \
                 -len(node) <= element < len(node) else None
+            fresh = True
+            continue
+        if element in _SHAPE_TAGS:
+            clean.append(element)
             continue
         if isinstance(node, dict):
-            if element in node:
-                parts.append(("." if parts else "") + element)
+            # the tag before the key: a mesh wall {type: mesh, mesh: ...} has both
+            if fresh and any(node.get(k) == element for k in _TAG_KEYS):
                 clean.append(element)
-                node = node[element]
+                fresh = False
                 continue
-            if any(node.get(k) == element for k in _TAG_KEYS) or element == "number":
-                clean.append(element)
-                continue  # a union tag
             parts.append(("." if parts else "") + element)
             clean.append(element)
-            node = None
+            keys.append(element)
+            node = node.get(element)
+            fresh = True
             continue
         if node is not None and not isinstance(node, (list, tuple)):
             clean.append(element)
             continue  # a tag of a scalar member (radius: number)
         parts.append(("." if parts else "") + str(element))
         clean.append(element)
+        keys.append(element)
         node = None
-    return "".join(parts), clean
+    return "".join(parts), clean, keys
 
 
 def _node(data, path_loc):
@@ -630,7 +938,7 @@ def _description(root, loc) -> str:
 def _issue_from(error: dict, data, root) -> Issue:
     kind = error["type"]
     loc = tuple(error["loc"])
-    path, clean = _path(data, loc)
+    path, clean, keys = _path(data, loc)
     value = error.get("input")
     ctx = error.get("ctx") or {}
     if kind == "extra_forbidden":
@@ -642,7 +950,7 @@ def _issue_from(error: dict, data, root) -> Issue:
         return Issue(path, f"unknown key {key!r}{_suggest(key, allowed)} (allowed keys: "
                            f"{', '.join(allowed)})")
     if kind == "missing":
-        parent = _node(data, [e for e in clean[:-1]])
+        parent = _node(data, keys[:-1])
         if isinstance(parent, (list, tuple)) and isinstance(loc[-1], int):
             list_path = path[: path.rfind("[")]
             return Issue(list_path, f"{_show(parent)} is not allowed: three numbers "
@@ -661,7 +969,7 @@ def _issue_from(error: dict, data, root) -> Issue:
                         field = getattr(member, "model_fields", {}).get(key)
                         if field is not None:
                             expected += list(typing.get_args(field.annotation))
-        node = _node(data, clean)
+        node = _node(data, keys)
         if kind == "union_tag_not_found":
             return Issue(f"{path}.{key}", f"required key is missing: one of "
                                           f"{', '.join(expected)}")
@@ -679,6 +987,21 @@ def _issue_from(error: dict, data, root) -> Issue:
                                                  f"{', '.join(names)}{_suggest(name, names)}")
         return Issue(path, f"{_show(value)} is not allowed: a radius in m (a number > 0) or a "
                            f"size distribution {{distribution: {'|'.join(names)}, ...}}")
+    if kind == "granum_mesh":
+        from .walls.parts import PARTS
+
+        names = list(PARTS)
+        if isinstance(value, dict) and "part" in value:
+            name = value["part"]
+            return Issue(f"{path}.part", f"{_show(name)} is not allowed: one of "
+                                         f"{', '.join(names)}{_suggest(name, names)}")
+        return Issue(path, f"{_show(value)} is not allowed: a mesh file {{file: path, scale: 1}} "
+                           f"or a part {{part: {'|'.join(names)}, ...}}")
+    if kind == "granum_motion":
+        names = [m.model_fields["motion"].annotation.__args__[0] for m in MOTION_MODELS]
+        return Issue(path, f"{_show(value)} is not allowed: a motion {{motion: "
+                           f"{'|'.join(names)}, ...}}, a list of them (applied one after "
+                           "another) or null")
     if kind == "literal_error":
         expected = ctx.get("expected", "")
         choices = [c.strip().strip("'") for c in expected.replace(" or ", ",").split(",")
@@ -686,7 +1009,7 @@ def _issue_from(error: dict, data, root) -> Issue:
         return Issue(path, f"{_show(value)} is not allowed: one of {expected}"
                            f"{_suggest(value, choices)}")
     description = _description(root, clean)
-    unit = re.search(r"\(([^()]*(?:m|s|Pa|kg|rad|N)[^()]*)\)", description)
+    unit = re.search(r"\(([^()]*(?:m|s|Pa|kg|rad|N|Hz)[^()]*)\)", description)
     message = error["msg"]
     message = message[0].lower() + message[1:]
     if message.startswith("input should be"):
@@ -725,12 +1048,126 @@ def _vector_issue(path, vector, what="a non-zero vector"):
     return None
 
 
-def _cross_check(spec, issues: list[Issue]) -> None:
-    """Stage 2: references, regions, law and distribution parameters, time step."""
+def _engine_issue(path, error, params) -> Issue:
+    """An engine :class:`ConfigurationError` as an issue at the key it names
+    (``vibration.frequency`` → ``path.frequency``; ``path`` when that is not one of ``params``)."""
+    field = str(error.key).rsplit(".", 1)[-1].split("[")[0]
+    where = f"{path}.{field}" if field in params else path
+    return Issue(where, f"{_show(error.value)} is not allowed: {error.allowed}")
+
+
+def _radius_bounds(path, radius, issues) -> tuple[float, float] | None:
+    """Smallest and largest radius of a number or a distribution (None, with an issue, when the
+    distribution's parameters are refused)."""
+    from .distributions import make_distribution
+    from .errors import ConfigurationError
+
+    if not isinstance(radius, BaseModel):
+        return float(radius), float(radius)
+    params = radius.model_dump()
+    try:
+        distribution = make_distribution(params)
+    except ConfigurationError as error:
+        issues.append(_engine_issue(f"{path}.radius", error, params))
+        return None
+    return distribution.smallest, distribution.largest
+
+
+def _outside_domain(path, low, high, domain, what, corners=True) -> list[Issue]:
+    """Issues for a region [low, high] reaching out of the domain: at its ``lower``/``upper``
+    keys (``corners``) or at ``path`` (a region given otherwise, e.g. a cylinder)."""
+    inside = f"{what} must lie inside the domain {list(domain.lower)}–{list(domain.upper)}"
+    out = []
+    for key, corner in (("lower", low), ("upper", high)):
+        if np.any(corner < np.asarray(domain.lower)) or np.any(corner > np.asarray(domain.upper)):
+            if corners:
+                out.append(Issue(f"{path}.{key}", f"{list(corner.tolist())} is not allowed: "
+                                                  f"{inside}"))
+            else:
+                return [Issue(path, f"a region spanning {low.tolist()}–{high.tolist()} is not "
+                                    f"allowed: {inside}")]
+    return out
+
+
+def _motion_issues(path, motion) -> list[Issue]:
+    """What :func:`granum.walls.make_motion` refuses in a wall's ``motion`` (each part of a
+    list at its index)."""
+    from .errors import ConfigurationError
+    from .walls.motion import make_motion
+
+    parts = motion if isinstance(motion, list) else [] if motion is None else [motion]
+    out = []
+    for index, part in enumerate(parts):
+        where = f"{path}[{index}]" if isinstance(motion, list) else path
+        params = part.model_dump()
+        try:
+            make_motion(params)
+        except ConfigurationError as error:
+            out.append(_engine_issue(where, error, params))
+    return out
+
+
+def _region_checked(path, region, issues):
+    """The :class:`granum.insertion.Region` of a ``region`` entry (None, with an issue, when
+    :func:`granum.insertion.make_region` refuses it)."""
+    from .errors import ConfigurationError
+    from .insertion import make_region
+
+    params = region.model_dump()
+    try:
+        return make_region(params)
+    except ConfigurationError as error:
+        issues.append(_engine_issue(path, error, params))
+        return None
+
+
+def _motion_from(motion):
+    """A motion spec as :func:`granum.walls.make_motion` takes it (a mapping or a list)."""
+    if isinstance(motion, list):
+        return [m.model_dump() for m in motion]
+    return None if motion is None else motion.model_dump()
+
+
+def _mesh_path(file: str, folder: Path) -> Path:
+    path = Path(file).expanduser()
+    return (path if path.is_absolute() else folder / path).resolve()
+
+
+def _mesh_from(source, folder: Path):
+    """The :class:`granum.TriangleMesh` of a ``mesh`` entry: a file or a part."""
+    from .walls.mesh import read_mesh
+    from .walls.parts import PARTS
+
+    if isinstance(source, MeshFileSpec):
+        return read_mesh(_mesh_path(source.file, folder), source.scale)
+    params = source.model_dump()
+    return PARTS[params.pop("part")](**params)
+
+
+def _mesh_issues(path, source, folder: Path) -> list[Issue]:
+    """A mesh file that does not exist or cannot be read, part arguments a part refuses."""
+    from .errors import ConfigurationError, GeometryError
+
+    try:
+        _mesh_from(source, folder)
+    except ConfigurationError as error:
+        return [_engine_issue(path, error, source.model_dump())]
+    except GeometryError as error:
+        if isinstance(source, MeshFileSpec):
+            return [Issue(f"{path}.file", f"{source.file!r} is not allowed: a readable STL or "
+                                          "OBJ file, relative to the case file's folder "
+                                          f"{folder} ({error})")]
+        return [Issue(path, str(error))]
+    return []
+
+
+def _cross_check(spec, issues: list[Issue], folder: Path) -> None:
+    """Stage 2: references, regions, law and distribution parameters, meshes, motions, time
+    step. Relative mesh paths are read from ``folder``."""
     import numba
 
-    from .distributions import make_distribution
     from .errors import ConfigurationError, UnknownNameError
+    from .insertion import Factory, Outlet
     from .models.contact.base import law_class
     from .timestep import rayleigh_time_step
 
@@ -773,10 +1210,7 @@ def _cross_check(spec, issues: list[Issue]) -> None:
             try:
                 law_class(kind, name)(**params)
             except ConfigurationError as error:
-                field = str(error.key).rsplit(".", 1)[-1]
-                where = f"{path}.{kind}.{field}" if field in params else f"{path}.{kind}"
-                issues.append(Issue(where, f"{_show(error.value)} is not allowed: "
-                                           f"{error.allowed}"))
+                issues.append(_engine_issue(f"{path}.{kind}", error, params))
             except (TypeError, ValueError, UnknownNameError) as error:
                 issues.append(Issue(f"{path}.{kind}", str(error)))
 
@@ -797,18 +1231,27 @@ def _cross_check(spec, issues: list[Issue]) -> None:
     for index, wall in enumerate(spec.walls):
         path = f"walls[{index}]"
         material_ref(f"{path}.material", wall.material)
+        issue = None
         if wall.type == "plane":
             issue = _vector_issue(f"{path}.normal", wall.normal)
         elif wall.type == "cylinder":
             issue = _vector_issue(f"{path}.axis", wall.axis)
-        else:
-            issue = None
+        elif wall.type == "box":
             if not np.all(np.asarray(wall.upper) > np.asarray(wall.lower)):
                 issue = Issue(f"{path}.upper", f"{list(wall.upper)} is not allowed: each "
                                                f"coordinate greater than lower = "
                                                f"{list(wall.lower)}")
+        else:
+            issues.extend(_mesh_issues(f"{path}.mesh", wall.mesh, folder))
         if issue:
             issues.append(issue)
+        issues.extend(_motion_issues(f"{path}.motion", wall.motion))
+        for key in ("velocity", "angular_velocity"):
+            if wall.motion is not None and np.any(np.asarray(getattr(wall, key)) != 0.0):
+                issues.append(Issue(f"{path}.{key}", f"{list(getattr(wall, key))} is not "
+                                                     "allowed with a motion, which sets the "
+                                                     "wall's velocity: [0, 0, 0] (a surface "
+                                                     "velocity is for a wall without motion)"))
 
     smallest: dict[str, float] = {}
 
@@ -827,27 +1270,12 @@ def _cross_check(spec, issues: list[Issue]) -> None:
                                                      f"coordinate greater than lower = "
                                                      f"{list(entry.lower)}"))
                 continue
-            for key, corner in (("lower", region_low), ("upper", region_high)):
-                if np.any(corner < lower) or np.any(corner > upper):
-                    issues.append(Issue(f"{path}.{key}", f"{list(corner.tolist())} is not "
-                                                         "allowed: the fill region must lie "
-                                                         "inside the domain "
-                                                         f"{list(domain.lower)}–"
-                                                         f"{list(domain.upper)}"))
-            radius = entry.radius
-            if isinstance(radius, BaseModel):
-                params = radius.model_dump()
-                try:
-                    distribution = make_distribution(params)
-                except ConfigurationError as error:
-                    field = str(error.key).rsplit(".", 1)[-1]
-                    where = f"{path}.radius.{field}" if field in params else f"{path}.radius"
-                    issues.append(Issue(where, f"{_show(error.value)} is not allowed: "
-                                               f"{error.allowed}"))
-                    continue
-                low, high = distribution.smallest, distribution.largest
-            else:
-                low = high = float(radius)
+            issues.extend(_outside_domain(path, region_low, region_high, domain,
+                                          "the fill region"))
+            bounds = _radius_bounds(path, entry.radius, issues)
+            if bounds is None:
+                continue
+            low, high = bounds
             note_radius(entry.material, low)
             size = float(np.min(region_high - region_low))
             if entry.type == "random" and entry.count > 0 and 2.0 * high > size:
@@ -877,6 +1305,36 @@ def _cross_check(spec, issues: list[Issue]) -> None:
             radii = entry.radius if isinstance(entry.radius, list) else [entry.radius]
             note_radius(entry.material, float(min(radii)))
 
+    for index, entry in enumerate(spec.factories):
+        path = f"factories[{index}]"
+        material_ref(f"{path}.material", entry.material)
+        region = _region_checked(f"{path}.region", entry.region, issues)
+        bounds = _radius_bounds(path, entry.radius, issues)
+        if region is None or bounds is None:
+            continue
+        params = entry.model_dump()
+        try:
+            Factory(**params)
+        except ConfigurationError as error:
+            issues.append(_engine_issue(path, error, params))
+        note_radius(entry.material, bounds[0])
+        low, high = region.bounds()
+        issues.extend(_outside_domain(f"{path}.region", low, high, domain, "a factory's region",
+                                      corners=entry.region.region == "box"))
+        size = float(np.min(high - low))
+        if 2.0 * bounds[1] > size:
+            issues.append(Issue(f"{path}.radius", f"largest radius {bounds[1]:.4g} m is not "
+                                                  "allowed: a particle must fit in the region "
+                                                  f"(smallest extent {size:.4g} m)"))
+    for index, entry in enumerate(spec.outlets):
+        path = f"outlets[{index}]"
+        if _region_checked(f"{path}.region", entry.region, issues) is not None:
+            params = entry.model_dump()
+            try:
+                Outlet(**params)
+            except ConfigurationError as error:
+                issues.append(_engine_issue(path, error, params))
+
     if spec.dt is not None and not spec.allow_large_time_step and smallest:
         steps = {name: rayleigh_time_step(r, materials[name].density,
                                           materials[name].youngs_modulus
@@ -890,9 +1348,9 @@ def _cross_check(spec, issues: list[Issue]) -> None:
                                       f"({name}, radius {smallest[name]:.4g} m); leave dt out "
                                       f"for {spec.time_step_fraction} × Rayleigh, or set "
                                       "allow_large_time_step: true"))
-    if spec.dt is None and not spec.particles and spec.run is not None:
-        issues.append(Issue("dt", "required key is missing: a case without particles has no "
-                                  "Rayleigh time step to derive dt from"))
+    if spec.dt is None and not spec.particles and not spec.factories and spec.run is not None:
+        issues.append(Issue("dt", "required key is missing: a case without particles or "
+                                  "factories has no Rayleigh time step to derive dt from"))
     if spec.run is not None and (spec.run.steps is None) == (spec.run.until is None):
         issues.append(Issue("run", f"{_show(spec.run.model_dump())} is not allowed: exactly one "
                                    "of steps or until"))
@@ -912,8 +1370,17 @@ def _cross_check(spec, issues: list[Issue]) -> None:
 
 def validate_case(source):
     """Validate a case (path or mapping) without building anything; returns the parsed spec.
-    Raises :class:`CaseError` listing every problem with its key path."""
-    data, origin = load_case(source)
+    Raises :class:`CaseError` listing every problem with its key path. Mesh files of a mapping
+    are looked for relative to the working directory."""
+    return _validate(*load_case(source))
+
+
+def _folder(origin) -> Path:
+    """Where relative paths of a case (mesh files) start: its file's folder."""
+    return Path(origin).resolve().parent if origin else Path.cwd()
+
+
+def _validate(data, origin):
     root = schema().root
     try:
         spec = root.model_validate(data)
@@ -922,7 +1389,7 @@ def validate_case(source):
         unique = list(dict.fromkeys(issues))
         raise CaseError(unique, origin) from None
     issues: list[Issue] = []
-    _cross_check(spec, issues)
+    _cross_check(spec, issues, _folder(origin))
     if issues:
         raise CaseError(issues, origin)
     return spec
@@ -945,6 +1412,30 @@ def _radius_from(radius):
     return radius.model_dump() if isinstance(radius, BaseModel) else radius
 
 
+def _walls_from(spec, material, folder: Path) -> list:
+    """The walls of one ``walls`` entry (a box is six planes sharing one motion)."""
+    from . import walls
+    from .walls.motion import make_motion
+
+    motion = make_motion(_motion_from(spec.motion))
+    if spec.type == "plane":
+        made = [walls.PlaneWall(spec.point, spec.normal, material)]
+    elif spec.type == "cylinder":
+        made = [walls.CylinderWall(spec.base, spec.axis, spec.radius, spec.length, material,
+                                   inner=spec.inner)]
+    elif spec.type == "box":
+        made = walls.box_walls(spec.lower, spec.upper, material, open_top=spec.open_top)
+    else:
+        made = [walls.MeshWall(_mesh_from(spec.mesh, folder), material, motion=motion,
+                               center=spec.center, torque_point=spec.torque_point,
+                               repair=spec.repair, label=spec.label)]
+    for wall in made:
+        wall.motion = motion
+        wall.velocity = np.asarray(spec.velocity, dtype=np.float64)
+        wall.angular_velocity = np.asarray(spec.angular_velocity, dtype=np.float64)
+    return made
+
+
 def build_simulation(source, threads: int | None = None):
     """A :class:`granum.Simulation` from a case (path or mapping), validated first.
 
@@ -952,8 +1443,8 @@ def build_simulation(source, threads: int | None = None):
     keeps ``outputs`` (writers), ``run_length`` (``{"steps": n}``, ``{"until": t}`` or None),
     ``case_origin`` (the file) and ``case`` (the mapping it was built from).
     """
-    from . import walls as wall_types
     from .domain import Box
+    from .insertion import Factory, Outlet
     from .io import WRITERS
     from .materials import Material
     from .simulation import Simulation
@@ -961,7 +1452,7 @@ def build_simulation(source, threads: int | None = None):
     data, origin = load_case(source)
     if threads is not None:
         data = {**data, "threads": threads}
-    spec = validate_case(data) if origin is None else _validate_with_origin(data, origin)
+    spec = _validate(data, origin)
 
     def at(path, action):
         try:
@@ -991,17 +1482,10 @@ def build_simulation(source, threads: int | None = None):
             i.first, i.second, restitution=i.restitution, friction=i.friction,
             rolling_friction=i.rolling_friction,
             contact=_contact_from(i.contact)))
+    folder = _folder(origin)
     for index, w in enumerate(spec.walls):
-        material = materials[w.material]
-        if w.type == "plane":
-            at(f"walls[{index}]", lambda w=w, m=material: simulation.add_wall(
-                wall_types.PlaneWall(w.point, w.normal, m)))
-        elif w.type == "cylinder":
-            at(f"walls[{index}]", lambda w=w, m=material: simulation.add_wall(
-                wall_types.CylinderWall(w.base, w.axis, w.radius, w.length, m, inner=w.inner)))
-        else:
-            at(f"walls[{index}]", lambda w=w, m=material: simulation.add_walls(
-                wall_types.box_walls(w.lower, w.upper, m, open_top=w.open_top)))
+        at(f"walls[{index}]", lambda w=w: simulation.add_walls(
+            _walls_from(w, materials[w.material], folder)))
     for index, p in enumerate(spec.particles):
         material = materials[p.material]
         if p.type == "random":
@@ -1016,6 +1500,11 @@ def build_simulation(source, threads: int | None = None):
             at(f"particles[{index}]", lambda p=p, m=material: simulation.add_particles(
                 p.position, p.radius, m, velocity=p.velocity,
                 angular_velocity=p.angular_velocity))
+    for index, f in enumerate(spec.factories):
+        at(f"factories[{index}]", lambda f=f: simulation.add_factory(Factory(
+            **{**f.model_dump(), "material": materials[f.material]})))
+    for index, o in enumerate(spec.outlets):
+        at(f"outlets[{index}]", lambda o=o: simulation.add_outlet(Outlet(**o.model_dump())))
     for index, o in enumerate(spec.outputs):
         arguments = o.model_dump()
         kind = arguments.pop("type")
@@ -1033,13 +1522,6 @@ def build_simulation(source, threads: int | None = None):
     if len(simulation.particles):
         at("dt", lambda: simulation.dt)
     return simulation
-
-
-def _validate_with_origin(data, origin):
-    try:
-        return validate_case(data)
-    except CaseError as error:
-        raise CaseError(error.issues, origin) from None
 
 
 # -- writing back -------------------------------------------------------------------------------
@@ -1123,44 +1605,141 @@ def _box_at(walls, start):
         if len(chunk) == len(expected) and all(
                 isinstance(w, PlaneWall) and w.material == e.material and
                 np.array_equal(w.point, e.point) and np.array_equal(w.normal, e.normal)
-                and np.all(w.velocity == 0) and np.all(w.angular_velocity == 0)
+                and w.motion is first.motion and (w.motion is not None or (
+                    np.array_equal(w.velocity, first.velocity)
+                    and np.array_equal(w.angular_velocity, first.angular_velocity)))
                 for w, e in zip(chunk, expected, strict=True)):
             if open_top or len(walls) >= start + 6:
                 return lower, upper, first.material, open_top, len(expected)
     return None
 
 
+def _given_to_case(function, arguments: dict, convert: dict | None = None) -> dict:
+    """The arguments an object was made with, in ``function``'s order, those equal to its
+    defaults left out, those named in ``convert`` converted (and always written)."""
+    out = {}
+    for name, parameter in inspect.signature(function).parameters.items():
+        if name not in arguments:
+            continue
+        if convert and name in convert:
+            out[name] = convert[name](arguments[name])
+            continue
+        value = _plain(arguments[name])
+        if parameter.default is inspect.Parameter.empty or value != _plain(parameter.default):
+            out[name] = value
+    return out
+
+
+def motion_to_case(motion):
+    """A wall motion as a case value: ``{motion: name, ...}`` with the arguments it was made
+    with, a list for a :class:`granum.Composed` one, None for none. Raises TypeError for a
+    motion class the case schema does not know."""
+    from .walls.motion import MOTIONS, Composed, make_motion
+
+    motion = make_motion(motion)
+    if motion is None:
+        return None
+    if isinstance(motion, Composed):
+        return [motion_to_case(m) for m in motion.motions]
+    if MOTIONS.get(motion.name) is not type(motion) or not hasattr(motion, "arguments"):
+        raise TypeError(f"{type(motion).__name__} is not a motion of granum.walls.motion")
+    return {"motion": motion.name, **_given_to_case(type(motion).__init__, motion.arguments)}
+
+
+def region_to_case(region) -> dict:
+    """A factory's or outlet's region as ``{region: box|cylinder, ...}``."""
+    from .insertion import BoxRegion, CylinderRegion, make_region
+
+    region = make_region(region)
+    if type(region) not in (BoxRegion, CylinderRegion):
+        raise TypeError(f"{type(region).__name__} is not a region of granum.insertion")
+    return {"region": region.name, **_given_to_case(type(region).__init__, region.arguments)}
+
+
+def _mesh_source_to_case(source) -> dict:
+    from .walls.parts import PARTS
+
+    if "file" in source:
+        return {"file": source["file"]} if source["scale"] == 1.0 else dict(source)
+    arguments = dict(source)
+    name = arguments.pop("part")
+    return {"part": name, **_given_to_case(PARTS[name], arguments)}
+
+
 def _walls_to_case(simulation) -> list[dict]:
-    from .walls import CylinderWall, PlaneWall
+    """The ``walls`` entries; raises :class:`CaseError` naming the walls no entry can make."""
+    from .walls import CylinderWall, MeshWall, PlaneWall
 
     out = []
+    issues = []
     walls = simulation.walls
     index = 0
     while index < len(walls):
+        wall = walls[index]
         box = _box_at(walls, index)
+        count = 1
         if box is not None:
             lower, upper, material, open_top, count = box
             entry = {"type": "box", "lower": lower, "upper": upper, "material": material.name}
             if open_top:
                 entry["open_top"] = True
-            out.append(entry)
-            index += count
-            continue
-        wall = walls[index]
-        if isinstance(wall, PlaneWall):
-            out.append({"type": "plane", "point": wall.point, "normal": wall.normal,
-                        "material": wall.material.name})
+        elif isinstance(wall, PlaneWall):
+            entry = {"type": "plane", "point": wall.point, "normal": wall.normal,
+                     "material": wall.material.name}
         elif isinstance(wall, CylinderWall):
             entry = {"type": "cylinder", "base": wall.base, "axis": wall.axis,
                      "radius": wall.radius, "length": wall.length,
                      "material": wall.material.name}
             if not wall.inner:
                 entry["inner"] = False
-            out.append(entry)
+        elif isinstance(wall, MeshWall) and wall.source is not None:
+            entry = {"type": "mesh", **_given_to_case(MeshWall.__init__, wall.arguments, {
+                "mesh": lambda _, w=wall: _mesh_source_to_case(w.source),
+                "material": lambda m: _material_name(simulation, m),
+                "motion": lambda _: None})}
+            entry.pop("motion", None)  # written below as for every wall: it may be set later
+        elif isinstance(wall, MeshWall):
+            issues.append(Issue(f"walls[{index}]", "a MeshWall made from arrays or a transformed "
+                                                   "mesh has no case-file form: make it from a "
+                                                   "file (MeshWall.from_file, read_mesh) or a "
+                                                   "part of granum.walls.parts"))
+            index += 1
+            continue
         else:
-            raise CaseError([Issue(f"walls[{index}]", f"{type(wall).__name__} has no case-file "
-                                                      "form yet")])
-        index += 1
+            issues.append(Issue(f"walls[{index}]", f"{type(wall).__name__} has no case-file "
+                                                   "form"))
+            index += 1
+            continue
+        try:
+            motion = motion_to_case(wall.motion)
+        except TypeError as error:
+            issues.append(Issue(f"walls[{index}].motion", f"{error}: it has no case-file form"))
+            motion = None
+        if motion is not None:
+            entry["motion"] = motion
+        else:  # a surface velocity; a motion sets these itself
+            for key in ("velocity", "angular_velocity"):
+                if np.any(getattr(wall, key) != 0):
+                    entry[key] = getattr(wall, key)
+        out.append(entry)
+        index += count
+    if issues:
+        raise CaseError(issues)
+    return out
+
+
+def _machines_to_case(simulation, key: str, cls) -> list[dict]:
+    """The ``factories`` or ``outlets`` entries, from the arguments each was made with."""
+    out = []
+    for index, machine in enumerate(getattr(simulation, f"_{key}")):
+        convert = {"region": lambda _, m=machine: region_to_case(m.region),
+                   "material": lambda m: _material_name(simulation, m),
+                   "radius": distribution_to_case}
+        try:
+            out.append(_given_to_case(cls.__init__, machine.arguments, convert))
+        except TypeError as error:
+            raise CaseError([Issue(f"{key}[{index}].region", f"{error}: it has no case-file "
+                                                             "form")]) from None
     return out
 
 
@@ -1206,33 +1785,17 @@ def _sources_to_case(simulation) -> list[dict]:
     return out
 
 
-def _not_in_case_files_yet(simulation) -> list[Issue]:
-    """Parts of the API the case schema does not cover yet: refuse rather than write a case
-    that builds a different simulation."""
-    issues = []
-    for key, label in (("_factories", "factories (sim.add_factory)"),
-                       ("_outlets", "outlets (sim.add_outlet)")):
-        if getattr(simulation, key, None):
-            issues.append(Issue(key.strip("_"), f"{label} have no case-file form yet"))
-    for index, wall in enumerate(simulation.walls):
-        if getattr(wall, "motion", None) is not None or np.any(wall.velocity != 0) or np.any(
-                wall.angular_velocity != 0):
-            issues.append(Issue(f"walls[{index}]", "wall motion and surface velocity have no "
-                                                   "case-file form yet"))
-    return issues
-
-
 def simulation_to_case(simulation) -> dict:
     """The case that builds ``simulation`` from the start (particles as they were added, not
-    as they are now; keys at their defaults left out). Raises :class:`CaseError` for parts of
-    the API the case schema does not cover yet (factories, outlets, wall motion)."""
+    as they are now; walls, motions, factories and outlets with the arguments they were made
+    with; keys at their defaults left out; mesh files by absolute path). Raises
+    :class:`CaseError` naming what no case key can make: a mesh wall from raw arrays, a motion
+    or region class of one's own."""
+    from .insertion import Factory, Outlet
     from .materials import Interaction
     from .models.contact.base import ContactModel
     from .simulation import Simulation
 
-    issues = _not_in_case_files_yet(simulation)
-    if issues:
-        raise CaseError(issues)
     signature = inspect.signature(Simulation.__init__).parameters
     case: dict[str, Any] = {}
     for name in list(signature)[1:]:
@@ -1277,6 +1840,10 @@ def simulation_to_case(simulation) -> dict:
     particles = _sources_to_case(simulation)
     if particles:
         case["particles"] = particles
+    for key, cls in (("factories", Factory), ("outlets", Outlet)):
+        machines = _machines_to_case(simulation, key, cls)
+        if machines:
+            case[key] = machines
     run = getattr(simulation, "run_length", None)
     if run:
         case["run"] = dict(run)
@@ -1319,7 +1886,8 @@ def normalize_case(source) -> dict:
     from .distributions import make_distribution
     from .materials import Interaction
 
-    spec = validate_case(source)
+    data, origin = load_case(source)
+    spec = _validate(data, origin)
     out = spec.model_dump(mode="json")
     default = spec.default_interaction or DefaultInteractionSpec()
     out["default_interaction"] = default.model_dump(mode="json")
@@ -1333,16 +1901,20 @@ def normalize_case(source) -> dict:
         entry.update(restitution=resolved.restitution, friction=resolved.friction,
                      rolling_friction=resolved.rolling_friction,
                      contact=_normal_contact(i.contact))
-    for entry, p in zip(out["particles"], spec.particles, strict=True):
+    for entry, p in [*zip(out["particles"], spec.particles, strict=True),
+                     *zip(out["factories"], spec.factories, strict=True)]:
         radius = p.radius
         if isinstance(radius, BaseModel):
             entry["radius"] = _plain(distribution_to_case(make_distribution(radius.model_dump())))
-        if p.type == "explicit":
+        if getattr(p, "type", None) == "explicit":
             n = len(p.position)
             for key in ("velocity", "angular_velocity"):
                 value = getattr(p, key)
                 if value is not None and len(value) == 3 and not isinstance(value[0], tuple):
                     entry[key] = [list(value)] * n if n != 3 else entry[key]
+    for entry in out["walls"]:
+        if "file" in entry.get("mesh", {}):  # where it is read from, whoever reads the case
+            entry["mesh"]["file"] = str(_mesh_path(entry["mesh"]["file"], _folder(origin)))
     return _plain(out)
 
 
@@ -1362,6 +1934,10 @@ def case_hash(source) -> str:
     resumed with a longer ``run`` or other outputs)."""
     normal = normalize_case(source)
     physics = {k: v for k, v in normal.items() if k not in _NOT_PHYSICS}
+    for entry in physics["walls"]:
+        if "file" in entry.get("mesh", {}):  # the mesh itself, wherever the file lies
+            digest = hashlib.sha256(Path(entry["mesh"]["file"]).read_bytes()).hexdigest()
+            entry["mesh"]["file"] = f"sha256:{digest}"
     text = json.dumps(physics, sort_keys=True, separators=(",", ":"))
     return hashlib.sha256(text.encode()).hexdigest()
 
@@ -1393,7 +1969,7 @@ def _type_text(annotation) -> str:
     if origin is Literal:
         return " \\| ".join(f"`{v}`" for v in typing.get_args(annotation_))
     if origin is tuple:
-        return "[x, y, z]"
+        return "[a, b]" if len(typing.get_args(annotation_)) == 2 else "[x, y, z]"
     if origin is list:
         return f"list of {_type_text(typing.get_args(annotation_)[0])}"
     if annotation_ is float:
@@ -1460,6 +2036,17 @@ def _doc(obj) -> str:
     return " ".join((obj.__doc__ or "").split())
 
 
+def _variant_sections(models, key: str) -> list[str]:
+    """Reference sections of the variants of a tagged mapping (``motion: rotation``, ...)."""
+    out = []
+    for model in models:
+        tag = _tag_of(model, key)
+        cls = model.__granum_class__.__qualname__.split(".")[0]
+        out += [f"#### `{key}: {tag}` — `granum.{cls}`", "", _doc(model), "",
+                *_table(model, skip=(key,)), ""]
+    return out
+
+
 def reference_markdown() -> str:
     """The case-file reference (docs/case-file.md), generated from the schema."""
     s = schema()
@@ -1510,15 +2097,36 @@ def reference_markdown() -> str:
         "## `interactions[]` — `sim.set_interaction(first, second, ...)`", "",
         *_table(s.interaction), "",
         "## `walls[]`", "",
-        "Each entry has a `type`.", "",
+        "Each entry has a `type`. Every wall takes a `motion` (the wall's `motion` attribute, "
+        "`granum.walls.motion`; see below) or, without one, a surface `velocity` and "
+        "`angular_velocity` (its `velocity` and `angular_velocity` attributes: a belt or a "
+        "spinning roller that moves nothing). A box's six planes share one motion.", "",
     ]
     calls = {"plane": "sim.add_wall(granum.PlaneWall(point, normal, material))",
              "cylinder": "sim.add_wall(granum.CylinderWall(...))",
-             "box": "sim.add_walls(granum.box_walls(lower, upper, material, open_top))"}
-    for model in (PlaneSpec, CylinderSpec, BoxSpec):
+             "box": "sim.add_walls(granum.box_walls(lower, upper, material, open_top))",
+             "mesh": "sim.add_wall(granum.MeshWall(mesh, material, motion, ...))"}
+    for model in (PlaneSpec, CylinderSpec, BoxSpec, MeshSpec):
         tag = _tag_of(model, "type")
         out += [f"### `type: {tag}` — `{calls[tag]}`", "", _doc(model), "",
                 *_table(model, skip=("type",)), ""]
+    out += ["### `mesh` — a mesh file or a part (`granum.walls.parts`)", "",
+            "`{file: path, scale: 1}` reads an STL or OBJ file (`granum.read_mesh(path, scale)`; "
+            "a relative path is relative to the case file's folder, and `granum check` reads it). "
+            "`{part: name, ...}` generates a machine part with its arguments "
+            "(`granum.walls.parts.<name>(...)`). A case written from a simulation names the file "
+            "by its absolute path; the case hash covers the file's contents, not its path.", "",
+            "#### `file` — `granum.read_mesh(path, scale)`", "", _doc(MeshFileSpec), "",
+            *_table(MeshFileSpec), ""]
+    for model in PART_MODELS:
+        tag = _tag_of(model, "part")
+        out += [f"#### `part: {tag}` — `granum.walls.parts.{tag}(...)`", "", _doc(model), "",
+                *_table(model, skip=("part",)), ""]
+    out += ["### `motion` — `granum.walls.motion` (`make_motion`)", "",
+            "A mapping `{motion: name, ...}` or a list of them, applied one after another "
+            "(`granum.Composed`: a tine spinning about its axis carried along a field). Every "
+            "motion starts at `start` (s); before it the wall rests in its reference pose.", ""]
+    out += _variant_sections(MOTION_MODELS, "motion")
     out += ["## `particles[]`", "", "Applied in order; each entry has a `type`.", ""]
     calls = {"random": "sim.fill_random(...)", "lattice": "sim.fill_lattice(...)",
              "explicit": "sim.add_particles(...)"}
@@ -1533,6 +2141,17 @@ def reference_markdown() -> str:
         out += [f"#### `distribution: {_tag_of(model, 'distribution')}` — "
                 f"`granum.{cls.__name__}`", "", _doc(model), "",
                 *_table(model, skip=("distribution",)), ""]
+    out += ["## `factories[]` — `sim.add_factory(granum.Factory(...))`", "",
+            _doc(s.factory) + " Its counts (`factory.inserted`, `inserted_mass`) and random "
+            "state are kept in checkpoints, so a resumed run inserts the same particles.", "",
+            *_table(s.factory), "",
+            "## `outlets[]` — `sim.add_outlet(granum.Outlet(...))`", "",
+            _doc(OutletSpec) + " Its counts and (time, mass, count) series "
+            "(`outlet.history`) are kept in checkpoints.", "", *_table(OutletSpec), "",
+            "### `region` — `granum.insertion.make_region`", "",
+            "A factory's region must lie inside the domain, clear of the walls (checked when "
+            "the run starts).", ""]
+    out += _variant_sections(REGION_MODELS, "region")
     out += ["## `run` — `sim.run(steps=)` or `sim.run(until=)`", "", _doc(RunSpec), "",
             *_table(RunSpec), "",
             "## `outputs[]` — `sim.add_output(writer)`", "",

@@ -809,7 +809,10 @@ class Simulation:
     #: Dotted names reach into helpers (``_walls.contact_history``: mesh-wall contact history).
     _RESTART_STATE = ("_nlist", "_wall_list", "_wall_history", "_position_at_build",
                       "_wall_load", "_chunk_rows", "_chunk_contacts", "_row_capacity",
-                      "_walls.contact_tri", "_walls.contact_normal", "_walls.contact_history")
+                      "_walls.contact_tri", "_walls.contact_normal", "_walls.contact_history",
+                      # the cell grid, resized as factories and outlets change the count: it
+                      # orders the spatial sort
+                      "_cell_size", "_dims", "_cells_sized_for")
 
     def _restart_value(self, name):
         owner = self

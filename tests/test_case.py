@@ -191,9 +191,14 @@ def test_schema_keys_are_the_python_api_arguments():
     def keys(model):
         return set(model.model_fields) - {"type"}
 
-    assert keys(gc.PlaneSpec) == args(gr.PlaneWall.__init__, {"point_on_plane": "point"})
-    assert keys(gc.CylinderSpec) == args(gr.CylinderWall.__init__)
-    assert keys(gc.BoxSpec) == args(gr.box_walls)
+    # every wall also takes its motion and surface velocity (attributes of granum.walls.Wall)
+    moving = {"motion", "velocity", "angular_velocity"}
+    assert keys(gc.PlaneSpec) == args(gr.PlaneWall.__init__, {"point_on_plane": "point"}) | moving
+    assert keys(gc.CylinderSpec) == args(gr.CylinderWall.__init__) | moving
+    assert keys(gc.BoxSpec) == args(gr.box_walls) | moving
+    assert keys(gc.MeshSpec) == args(gr.MeshWall.__init__) | moving
+    assert keys(s.factory) == args(gr.Factory.__init__)
+    assert keys(gc.OutletSpec) == args(gr.Outlet.__init__)
     assert keys(s.random) == args(gr.Simulation.fill_random)
     assert keys(s.lattice) == args(gr.Simulation.fill_lattice)
     assert keys(s.explicit) == args(gr.Simulation.add_particles)
@@ -298,10 +303,12 @@ def test_case_hash_ignores_run_outputs_and_threads_only():
     assert gc.case_hash(a) != gc.case_hash(b)
 
 
-def test_to_case_refuses_what_case_files_cannot_say_yet():
+def test_to_case_refuses_what_case_files_cannot_say():
     steel = gr.Material("steel", 7850, 2e11, 0.3)
     sim = gr.Simulation(domain=gr.Box((0, 0, 0), (0.05, 0.05, 0.1)))
     belt = sim.add_wall(gr.PlaneWall((0, 0, 0), (0, 0, 1), steel))
-    belt.velocity = np.array([0.5, 0.0, 0.0])
-    with pytest.raises(gc.CaseError, match=r"walls\[0\].*no case-file form yet"):
+    belt.velocity = np.array([0.5, 0.0, 0.0])  # a belt has a case form
+    assert sim.to_case()["walls"][0]["velocity"] == [0.5, 0.0, 0.0]
+    sim.add_wall(gr.MeshWall((np.eye(3) * 0.01, np.array([[0, 1, 2]])), steel))
+    with pytest.raises(gc.CaseError, match=r"walls\[1\].*no case-file form"):
         sim.to_case()

@@ -27,6 +27,7 @@ from ..distributions import make_distribution
 from ..errors import ConfigurationError, FillError, GeometryError, require_positive
 from ..kernels.codes import WALL_CYLINDER, WALL_MESH, WALL_PLANE
 from ..kernels.placement import place_in_region
+from ..recording import keeps_arguments
 from .region import make_region
 
 
@@ -95,6 +96,7 @@ class Factory:
     seed: seed of the factory's random choices (default: derived from the simulation's).
     """
 
+    @keeps_arguments
     def __init__(self, region, material, radius, rate=None, mass_rate=None,
                  velocity=(0.0, 0.0, 0.0), start=0.0, stop=None, interval=0.01, total=None,
                  total_mass=None, on_shortfall="raise", seed=None, max_attempts=500):

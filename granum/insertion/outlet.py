@@ -21,6 +21,7 @@ import numpy as np
 
 from ..errors import ConfigurationError, require_positive
 from ..kernels.codes import WALL_PLANE
+from ..recording import keeps_arguments
 from .region import make_region
 
 
@@ -34,6 +35,7 @@ class Outlet:
     ``interval``: seconds between checks; ``start``: first check time (s).
     """
 
+    @keeps_arguments
     def __init__(self, region, delete: str = "inside", interval: float = 1e-3,
                  start: float = 0.0):
         self.region = make_region(region)

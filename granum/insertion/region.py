@@ -8,6 +8,7 @@ import numpy as np
 
 from ..errors import ConfigurationError, require_positive
 from ..kernels.placement import REGION_BOX, REGION_CYLINDER
+from ..recording import keeps_arguments
 
 
 def _vector(key, value):
@@ -49,6 +50,7 @@ class BoxRegion(Region):
     kind = REGION_BOX
     name = "box"
 
+    @keeps_arguments
     def __init__(self, lower, upper):
         self.lower = _vector("region.lower", lower)
         self.upper = _vector("region.upper", upper)
@@ -91,6 +93,7 @@ class CylinderRegion(Region):
     kind = REGION_CYLINDER
     name = "cylinder"
 
+    @keeps_arguments
     def __init__(self, base, axis, radius, height):
         self.base = _vector("region.base", base)
         axis = _vector("region.axis", axis)

@@ -8,6 +8,13 @@ Contents (``checkpoint.h5``):
   half neighbour list with the contact history of every pair (``_nlist``: row_start, neighbors,
   history), the particle–wall candidate list with its history, the positions at the last
   rebuild (the skin criterion), the last wall loads, the thread chunks and contact counts;
+- ``/machines/*``: what factories, outlets and walls carry from step to step outside the engine
+  arrays (:func:`machine_state`): each factory's counts (particles and mass inserted, the ids of
+  each batch), the particles it still owes and its random generator's state; each outlet's
+  counts, its (time, mass, count) series and the ids it deleted; each wall's load history; and
+  the wall tables' poses (current, at the last neighbour-list build and at the last triangle
+  binning: they decide when lists and bins are renewed), the posed geometry and triangles, the
+  wall kinematics and the triangle bins;
 - attributes: time, step, the leapfrog flag, the fill counter (seeds of later fills), the run
   statistics (rebuild count: it decides when the next spatial sort happens), the thread count and
   time step, the granum/numpy/numba versions, the case's hash and the case itself (YAML).
@@ -30,7 +37,7 @@ from . import atomic
 from .base import Writer
 
 FORMAT = "granum-checkpoint"
-FORMAT_VERSION = 1
+FORMAT_VERSION = 2  # 2: /machines (factories, outlets, wall motion and histories)
 FILE_NAME = "checkpoint.h5"
 
 
@@ -53,6 +60,7 @@ def save(simulation, path, case_hash: str = "", case_text: str = "") -> Path:
 
     path = Path(path)
     snapshot = simulation._snapshot()
+    machines = machine_state(simulation)
     with atomic.atomic_path(path) as temporary:
         with h5py.File(temporary, "w") as handle:
             attrs = handle.attrs
@@ -84,7 +92,124 @@ def save(simulation, path, case_hash: str = "", case_text: str = "") -> Path:
                         group.create_dataset(str(index), data=item)
                 else:
                     engine.create_dataset(name, data=value)
+            _write_tree(handle.create_group("machines"), machines)
     return path
+
+
+# -- factories, outlets and walls -------------------------------------------------------------
+def _batches(arrays) -> tuple[np.ndarray, np.ndarray]:
+    """A list of id arrays as (all ids, length of each)."""
+    lengths = np.array([len(a) for a in arrays], dtype=np.int64)
+    ids = np.concatenate(arrays).astype(np.int64) if arrays else np.zeros(0, dtype=np.int64)
+    return ids, lengths
+
+
+def _unbatch(ids, lengths) -> list[np.ndarray]:
+    return [np.array(part) for part in np.split(np.asarray(ids), np.cumsum(lengths)[:-1])] \
+        if len(lengths) else []
+
+
+def _poses(poses) -> np.ndarray:
+    return np.array([np.concatenate([r.reshape(9), o]) for r, o in poses]).reshape(-1, 12)
+
+
+def _unposes(rows) -> list:
+    return [(row[0:9].reshape(3, 3).copy(), row[9:12].copy()) for row in np.asarray(rows)]
+
+
+def machine_state(simulation) -> dict:
+    """The state of ``simulation``'s factories, outlets and walls a restart needs (see the
+    module docstring), as nested dicts of arrays and scalars."""
+    factories = {}
+    for index, f in enumerate(simulation._factories):
+        ids, lengths = _batches(f.ids)
+        factories[str(index)] = {
+            "inserted": int(f.inserted), "inserted_mass": float(f.inserted_mass),
+            "rng": json.dumps(f._rng.bit_generator.state), "pending": np.asarray(f._pending),
+            "density": np.nan if f._density is None else float(f._density),
+            "ids": ids, "id_batches": lengths}
+    outlets = {}
+    for index, o in enumerate(simulation._outlets):
+        ids, lengths = _batches(o.removed_ids)
+        outlets[str(index)] = {
+            "mass": float(o.mass), "count": int(o.count), "time": np.asarray(o._time, float),
+            "mass_series": np.asarray(o._mass, float),
+            "count_series": np.asarray(o._count, dtype=np.int64),
+            "removed_ids": ids, "removed_batches": lengths}
+    histories = {str(index): {name: np.asarray(values) for name, values in
+                              wall.history.to_dict().items()}
+                 for index, wall in enumerate(simulation.walls)}
+    tables = simulation._walls
+    walls = {"history": histories, "pose": _poses(tables._pose),
+             "build_pose": _poses(tables._build_pose), "bin_pose": _poses(tables._bin_pose),
+             "tri": tables.tri, "geometry": tables.geometry, "motion": tables.motion,
+             "grid_f": tables.grid_f, "grid_i": tables.grid_i,
+             "cell_start": tables.cell_start, "cell_tris": tables.cell_tris}
+    return {"factories": factories, "outlets": outlets, "walls": walls}
+
+
+def restore_machines(simulation, machines: dict) -> None:
+    """Put :func:`machine_state`'s ``machines`` back into ``simulation`` (prepared, restored)."""
+    counts = {"factories": len(simulation._factories), "outlets": len(simulation._outlets),
+              "walls": len(simulation.walls)}
+    saved = {"factories": len(machines["factories"]), "outlets": len(machines["outlets"]),
+             "walls": len(machines["walls"]["history"])}
+    if counts != saved:
+        raise CheckpointError(f"the checkpoint holds {saved} but this case has {counts}: resume "
+                              "with the case that wrote it")
+    for index, f in enumerate(simulation._factories):
+        state = machines["factories"][str(index)]
+        f.inserted = int(state["inserted"])
+        f.inserted_mass = float(state["inserted_mass"])
+        f._rng.bit_generator.state = json.loads(state["rng"])
+        f._pending = np.array(state["pending"], dtype=np.float64)
+        f._density = None if np.isnan(state["density"]) else float(state["density"])
+        f.ids = _unbatch(state["ids"], state["id_batches"])
+    for index, o in enumerate(simulation._outlets):
+        state = machines["outlets"][str(index)]
+        o.mass, o.count = float(state["mass"]), int(state["count"])
+        o._time = [float(t) for t in state["time"]]
+        o._mass = [float(m) for m in state["mass_series"]]
+        o._count = [int(c) for c in state["count_series"]]
+        o.removed_ids = _unbatch(state["removed_ids"], state["removed_batches"])
+    walls = machines["walls"]
+    for index, wall in enumerate(simulation.walls):
+        history = walls["history"][str(index)]
+        wall.history.clear()
+        for row in zip(*(history[k] for k in ("time", "force", "torque", "power", "position")),
+                       strict=True):
+            wall.history.append(*row)
+    tables = simulation._walls
+    tables._pose = _unposes(walls["pose"])
+    tables._build_pose = _unposes(walls["build_pose"])
+    tables._bin_pose = _unposes(walls["bin_pose"])
+    # in place: the simulation holds these arrays as its kernel arguments
+    for name in ("tri", "geometry", "motion", "grid_f", "grid_i"):
+        getattr(tables, name)[...] = walls[name]
+    tables.update_planes()
+    tables.cell_start = np.array(walls["cell_start"], dtype=np.int64)
+    tables.cell_tris = np.array(walls["cell_tris"], dtype=np.int64)
+    tables.publish(simulation._wall_load)
+
+
+def _write_tree(group, tree: dict) -> None:
+    for name, value in tree.items():
+        if isinstance(value, dict):
+            _write_tree(group.create_group(name), value)
+        elif isinstance(value, np.ndarray):
+            group.create_dataset(name, data=value)
+        else:
+            group.attrs[name] = value
+
+
+def _read_tree(group) -> dict:
+    import h5py
+
+    tree = {name: value.item() if hasattr(value, "item") else value
+            for name, value in group.attrs.items()}
+    for name, item in group.items():
+        tree[name] = _read_tree(item) if isinstance(item, h5py.Group) else item[()]
+    return tree
 
 
 def load(path, case_hash: str | None = None) -> dict:
@@ -130,6 +255,7 @@ def load(path, case_hash: str | None = None) -> dict:
             snapshot = {
                 "particles": {name: data[()] for name, data in handle["particles"].items()},
                 "engine": _read_engine(handle["engine"]),
+                "machines": _read_tree(handle["machines"]),
                 "time": float(attrs["time"]),
                 "step": int(attrs["step"]),
                 "leapfrog_started": bool(attrs["leapfrog_started"]),
@@ -164,6 +290,7 @@ def restore(simulation, path, case_hash: str | None = None) -> dict:
     """Load ``path`` and put ``simulation`` (built from the same case) in its exact state."""
     snapshot = load(path, case_hash)
     simulation._restore(snapshot)
+    restore_machines(simulation, snapshot["machines"])
     return snapshot
 
 

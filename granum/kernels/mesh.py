@@ -108,6 +108,37 @@ def _closest_on(tri, t, px, py, pz):
 
 
 @njit(cache=True)
+def triangle_plane(tri, t, planes):
+    """Unit normal and offset (n · a) of triangle t's plane into ``planes[t]``; all zero for a
+    degenerate triangle, which the plane test then never rejects."""
+    ux = tri[t, 1, 0] - tri[t, 0, 0]
+    uy = tri[t, 1, 1] - tri[t, 0, 1]
+    uz = tri[t, 1, 2] - tri[t, 0, 2]
+    vx = tri[t, 2, 0] - tri[t, 0, 0]
+    vy = tri[t, 2, 1] - tri[t, 0, 1]
+    vz = tri[t, 2, 2] - tri[t, 0, 2]
+    nx = uy * vz - uz * vy
+    ny = uz * vx - ux * vz
+    nz = ux * vy - uy * vx
+    length = math.sqrt(nx * nx + ny * ny + nz * nz)
+    if length > 0.0:
+        nx /= length
+        ny /= length
+        nz /= length
+    planes[t, 0] = nx
+    planes[t, 1] = ny
+    planes[t, 2] = nz
+    planes[t, 3] = nx * tri[t, 0, 0] + ny * tri[t, 0, 1] + nz * tri[t, 0, 2]
+
+
+@njit(parallel=True, cache=True)
+def triangle_planes(tri, planes):
+    """``triangle_plane`` of every triangle (host side, after the triangles were moved)."""
+    for t in prange(tri.shape[0]):
+        triangle_plane(tri, t, planes)
+
+
+@njit(cache=True, inline="always")
 def mesh_cell_of(x, y, z, grid_f, grid_i):
     """Cell index of a point in the triangle grid, or -1 outside it (the grid covers the
     triangles' bounding box grown by the binning margin, so no triangle is near a point
@@ -123,10 +154,15 @@ def mesh_cell_of(x, y, z, grid_f, grid_i):
 
 
 @njit(cache=True)
-def gather_candidates(xi, yi, zi, ri, mat_i, pair_props, wall_material, tri, tri_wall, grid_f,
-                      grid_i, cell_start, cell_tris, cand_f, cand_i):
+def gather_candidates(xi, yi, zi, ri, mat_i, pair_props, wall_material, tri, tri_plane,
+                      tri_wall, grid_f, grid_i, cell_start, cell_tris, cand_f, cand_i):
     """Every triangle of the particle's cell closer than radius + reach: writes
     (overlap, n, point) into ``cand_f`` and (triangle, region) into ``cand_i``.
+
+    A triangle whose plane is already out of reach is skipped before the closest-point test
+    (the distance to a triangle is at least the distance to its plane): on a hopper wall most
+    of a cell's triangles are for particles near, not touching, the wall (hopper benchmark:
+    the gathering took half the mesh time).
 
     Returns the number found (may exceed the scratch capacity: only the first ones are kept)."""
     cell = mesh_cell_of(xi, yi, zi, grid_f, grid_i)
@@ -136,12 +172,15 @@ def gather_candidates(xi, yi, zi, ri, mat_i, pair_props, wall_material, tri, tri
     found = 0
     for s in range(cell_start[cell], cell_start[cell + 1]):
         t = cell_tris[s]
+        reach = ri + pair_props[mat_i, wall_material[tri_wall[t]], PAIR_REACH_COLUMN]
+        if abs(tri_plane[t, 0] * xi + tri_plane[t, 1] * yi + tri_plane[t, 2] * zi
+               - tri_plane[t, 3]) >= reach:
+            continue
         qx, qy, qz, region = _closest_on(tri, t, xi, yi, zi)
         dx = qx - xi
         dy = qy - yi
         dz = qz - zi
         dist2 = dx * dx + dy * dy + dz * dz
-        reach = ri + pair_props[mat_i, wall_material[tri_wall[t]], PAIR_REACH_COLUMN]
         if dist2 >= reach * reach:
             continue
         dist = math.sqrt(dist2)
@@ -150,19 +189,9 @@ def gather_candidates(xi, yi, zi, ri, mat_i, pair_props, wall_material, tri, tri
             ny = dy / dist
             nz = dz / dist
         else:  # centre on the triangle: push along the face normal
-            ux = tri[t, 1, 0] - tri[t, 0, 0]
-            uy = tri[t, 1, 1] - tri[t, 0, 1]
-            uz = tri[t, 1, 2] - tri[t, 0, 2]
-            vx = tri[t, 2, 0] - tri[t, 0, 0]
-            vy = tri[t, 2, 1] - tri[t, 0, 1]
-            vz = tri[t, 2, 2] - tri[t, 0, 2]
-            nx = uy * vz - uz * vy
-            ny = uz * vx - ux * vz
-            nz = ux * vy - uy * vx
-            length = math.sqrt(nx * nx + ny * ny + nz * nz)
-            nx = -nx / length
-            ny = -ny / length
-            nz = -nz / length
+            nx = -tri_plane[t, 0]
+            ny = -tri_plane[t, 1]
+            nz = -tri_plane[t, 2]
         if found < capacity:
             cand_f[found, 0] = ri - dist
             cand_f[found, 1] = nx
@@ -309,15 +338,15 @@ def store_contacts(i, kept, cand_f, cand_i, history, contact_tri, contact_normal
 
 
 @njit(cache=True)
-def mesh_contacts(xi, yi, zi, ri, mat_i, i, pair_props, wall_material, tri, tri_wall, grid_f,
-                  grid_i, cell_start, cell_tris, contact_tri, contact_normal, contact_history,
-                  cand_f, cand_i, cand_h):
+def mesh_contacts(xi, yi, zi, ri, mat_i, i, pair_props, wall_material, tri, tri_plane, tri_wall,
+                  grid_f, grid_i, cell_start, cell_tris, contact_tri, contact_normal,
+                  contact_history, cand_f, cand_i, cand_h):
     """Gather, select and match the mesh contacts of particle i (the stepper then applies the
     contact law to each row q < kept: candidate ``cand_i[q, 2]``, history ``cand_h[q]``).
 
     Returns (kept, lost): lost counts candidates beyond the scratch capacity."""
-    found = gather_candidates(xi, yi, zi, ri, mat_i, pair_props, wall_material, tri, tri_wall,
-                              grid_f, grid_i, cell_start, cell_tris, cand_f, cand_i)
+    found = gather_candidates(xi, yi, zi, ri, mat_i, pair_props, wall_material, tri, tri_plane,
+                              tri_wall, grid_f, grid_i, cell_start, cell_tris, cand_f, cand_i)
     count = min(found, cand_f.shape[0])
     kept = select_contacts(count, ri, cand_f, cand_i, tri)
     match_history(i, kept, cand_f, cand_i, tri_wall, contact_tri, contact_normal,
@@ -404,7 +433,7 @@ def _rotate(pose, x, y, z):
 
 @njit(parallel=True, cache=True)
 def pose_walls(k, pose_table, motion_table, moving, wall_kind, geometry_ref, wall_geometry,
-               wall_motion, tri_ref, tri, tri_wall):
+               wall_motion, tri_ref, tri, tri_wall, tri_plane):
     """Put every moving wall at its pose of row ``k`` of the chunk's tables.
 
     ``pose_table[k, w]``: rotation R (row-major, 9) and offset o (3) of wall w, x = R x_ref + o;
@@ -437,3 +466,4 @@ def pose_walls(k, pose_table, motion_table, moving, wall_kind, geometry_ref, wal
             tri[t, v, 0] = x
             tri[t, v, 1] = y
             tri[t, v, 2] = z
+        triangle_plane(tri, t, tri_plane)

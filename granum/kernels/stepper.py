@@ -412,7 +412,7 @@ def _pair_forces(dt, position, velocity, angular_velocity, force, torque, radius
                 tix += tx
                 tiy += ty
                 tiz += tz
-            if has_mesh:
+            if has_mesh and _near_mesh(i, xi, yi, zi, mesh):
                 mfx, mfy, mfz, mtx, mty, mtz, touched = _mesh_forces(
                     i, c, dt, xi, yi, zi, ri, mi, mat_i, velocity, angular_velocity, pair_props,
                     wall_motion, wall_material, mesh, wbuf)
@@ -455,6 +455,18 @@ def _pair_forces(dt, position, velocity, angular_velocity, force, torque, radius
             chunk_bad[c] = bad
 
 
+@njit(cache=True, inline="always")
+def _near_mesh(i, xi, yi, zi, mesh):
+    """Whether particle i visits the mesh this step: its cell of the triangle grid lists
+    triangles, or it holds mesh contacts to close. Checked in the pair loop itself, because a
+    call of ``_mesh_forces`` (which takes the mesh arrays) for every particle and step cost
+    more than the contacts on the hopper benchmark."""
+    if mesh[6][i, 0] >= 0:
+        return True
+    cell = mesh_cell_of(xi, yi, zi, mesh[2], mesh[3])
+    return cell >= 0 and mesh[4][cell + 1] > mesh[4][cell]
+
+
 @njit(cache=True)
 def _mesh_forces(i, c, dt, xi, yi, zi, ri, mi, mat_i, velocity, angular_velocity, pair_props,
                  wall_motion, wall_material, mesh, wbuf):
@@ -462,16 +474,13 @@ def _mesh_forces(i, c, dt, xi, yi, zi, ri, mi, mat_i, velocity, angular_velocity
     contact per touching feature, history carried per particle–triangle contact). Returns the
     force and torque on i, the number of contacts and of candidates that did not fit."""
     (tri, tri_wall, grid_f, grid_i, cell_start, cell_tris, contact_tri, contact_normal,
-     contact_history, cand_f, cand_i, cand_h, lost) = mesh
-    cell = mesh_cell_of(xi, yi, zi, grid_f, grid_i)
-    if (cell < 0 or cell_start[cell + 1] == cell_start[cell]) and contact_tri[i, 0] < 0:
-        return 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0  # no triangle near, no contact to close
+     contact_history, cand_f, cand_i, cand_h, lost, tri_plane) = mesh
     cf = cand_f[c]
     ci = cand_i[c]
     ch = cand_h[c]
     kept, dropped = mesh_contacts(xi, yi, zi, ri, mat_i, i, pair_props, wall_material, tri,
-                                  tri_wall, grid_f, grid_i, cell_start, cell_tris, contact_tri,
-                                  contact_normal, contact_history, cf, ci, ch)
+                                  tri_plane, tri_wall, grid_f, grid_i, cell_start, cell_tris,
+                                  contact_tri, contact_normal, contact_history, cf, ci, ch)
     fix = 0.0
     fiy = 0.0
     fiz = 0.0
@@ -517,7 +526,18 @@ def _pose(k, motion, moving, wall_kind, wall_geometry, wall_motion, mesh):
     if moving:
         pose_table, motion_table, wall_moving, geometry_ref, tri_ref = motion
         pose_walls(k, pose_table, motion_table, wall_moving, wall_kind, geometry_ref,
-                   wall_geometry, wall_motion, tri_ref, mesh[0], mesh[1])
+                   wall_geometry, wall_motion, tri_ref, mesh[0], mesh[1], mesh[13])
+
+
+@njit(cache=True)
+def _unfolded(anchor):
+    """True, False and the velocity-Verlet code as run-time values (derived from the length of
+    ``anchor``). Numba compiles a callee once per combination of literal arguments (True,
+    False, 0, ...); passing these instead compiles ``_pair_forces`` and ``_integrate`` once
+    each (measured: ~20 s less compile per law combination)."""
+    yes = anchor.shape[0] >= 0
+    verlet = VELOCITY_VERLET if yes else FORWARD_EULER
+    return yes, not yes, verlet
 
 
 @njit(cache=True)
@@ -552,12 +572,13 @@ def advance(n_steps, resume_after_drift, first_leapfrog_step, integrator, dt, gr
     limit = half_skin * half_skin
     if n_steps <= 0:
         return 0, STATUS_DONE, -1
+    yes, no, _ = _unfolded(position)
     moving = False
     for w in range(motion[2].shape[0]):
         if motion[2][w]:
             moving = True
     if not resume_after_drift:
-        _integrate(False, False, True, integrator, dt, first_leapfrog_step, gravity, position,
+        _integrate(no, no, yes, integrator, dt, first_leapfrog_step, gravity, position,
                    velocity, angular_velocity, force, torque, mass, inv_mass, inv_inertia,
                    position_at_build, force_buffer, torque_buffer, chunk_max, chunk_bad,
                    late_list[:0])
@@ -571,11 +592,11 @@ def advance(n_steps, resume_after_drift, first_leapfrog_step, integrator, dt, gr
                      row_start, neighbors, history, touching, chunk_rows, pair_props,
                      wall_kind, wall_geometry, wall_motion, wall_material,
                      wall_row_start, wall_index, wall_history, wall_touching,
-                     force_buffer, torque_buffer, wall_buffer, chunk_contacts, mesh, True,
+                     force_buffer, torque_buffer, wall_buffer, chunk_contacts, mesh, yes,
                      not last, integrator, gravity, inv_mass, inv_inertia, position_at_build,
                      late, chunk_max, chunk_bad)
         if late_list.shape[0] > 0:
-            _integrate(True, True, not last, integrator, dt, False, gravity, position,
+            _integrate(yes, yes, not last, integrator, dt, no, gravity, position,
                        velocity, angular_velocity, force, torque, mass, inv_mass, inv_inertia,
                        position_at_build, force_buffer, torque_buffer, chunk_max, chunk_bad,
                        late_list)
@@ -599,16 +620,16 @@ def compute_forces(dt, gravity, position, velocity, angular_velocity, force, tor
                    force_buffer, torque_buffer, wall_buffer, chunk_max, chunk_contacts,
                    chunk_bad, mesh, motion):
     """Forces and torques for the current state without moving anything (start of a run)."""
+    yes, no, verlet = _unfolded(position)
     force[:] = 0.0
     torque[:] = 0.0
     _pair_forces(dt, position, velocity, angular_velocity, force, torque, radius, mass, material,
                  row_start, neighbors, history, touching, chunk_rows, pair_props,
                  wall_kind, wall_geometry, wall_motion, wall_material,
                  wall_row_start, wall_index, wall_history, wall_touching,
-                 force_buffer, torque_buffer, wall_buffer, chunk_contacts, mesh, False, False,
-                 VELOCITY_VERLET, gravity, inv_mass, inv_inertia, position, late, chunk_max,
-                 chunk_bad)
-    _integrate(True, False, False, VELOCITY_VERLET, dt, False, gravity, position, velocity,
+                 force_buffer, torque_buffer, wall_buffer, chunk_contacts, mesh, no, no,
+                 verlet, gravity, inv_mass, inv_inertia, position, late, chunk_max, chunk_bad)
+    _integrate(yes, no, no, verlet, dt, no, gravity, position, velocity,
                angular_velocity, force, torque, mass, inv_mass, inv_inertia, position, force_buffer,
                torque_buffer, chunk_max, chunk_bad, late_list[:0])
     _sum_wall_loads(wall_buffer, wall_load)

@@ -22,6 +22,7 @@ import numpy as np
 
 from ..errors import ConfigurationError, GeometryError
 from ..kernels.codes import WALL_MESH
+from ..recording import keeps_arguments
 from .base import Wall, point
 
 
@@ -30,7 +31,9 @@ class MeshWarning(UserWarning):
 
 
 class TriangleMesh:
-    """Vertices (V, 3) in m and faces (F, 3) of vertex indices."""
+    """Vertices (V, 3) in m and faces (F, 3) of vertex indices; ``source`` says what made the
+    mesh (a part of :mod:`granum.walls.parts` or a file read by :func:`read_mesh`; None for
+    arrays and transformed meshes, which a case file cannot name)."""
 
     def __init__(self, vertices, faces):
         vertices = np.asarray(vertices, dtype=np.float64)
@@ -44,6 +47,7 @@ class TriangleMesh:
                 raise GeometryError("mesh faces must hold whole vertex indices")
         self.vertices = np.ascontiguousarray(vertices)
         self.faces = np.ascontiguousarray(faces, dtype=np.int64)
+        self.source: dict | None = None
 
     @property
     def triangles(self) -> np.ndarray:
@@ -185,7 +189,9 @@ def read_mesh(path, scale: float = 1.0) -> TriangleMesh:
         raise GeometryError(f"cannot read mesh file {str(path)!r}: {error}") from error
     if not hasattr(loaded, "faces") or len(loaded.faces) == 0:
         raise GeometryError(f"cannot read mesh file {str(path)!r}: it holds no triangles")
-    return _as_mesh(loaded).transformed(scale=float(scale))
+    mesh = _as_mesh(loaded).transformed(scale=float(scale))
+    mesh.source = {"file": str(path), "scale": scale}
+    return mesh
 
 
 class MeshWall(Wall):
@@ -202,14 +208,18 @@ class MeshWall(Wall):
     torque_point: the point (m, moving with the wall) about which ``history`` reports torque
         (default ``center``): a point on an auger's axis, a tool's hitch point.
     repair: drop degenerate and duplicated triangles and fix the winding instead of refusing.
+    label: a name for output and messages.
     """
 
     kind = WALL_MESH
     name = "mesh"
 
+    @keeps_arguments
     def __init__(self, mesh, material, motion=None, center=None, torque_point=None,
                  repair: bool = False, label: str | None = None):
         mesh = _as_mesh(mesh)
+        # what made the mesh (a part or a file), kept through a repair: the case form
+        self.source = mesh.source
         report = mesh.check()
         if report["bad"]:
             raise GeometryError("mesh refused: " + "; ".join(report["bad"]))

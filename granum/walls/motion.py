@@ -27,6 +27,7 @@ import math
 import numpy as np
 
 from ..errors import ConfigurationError, require_positive
+from ..recording import keeps_arguments
 
 
 def _vector(key, value, unit=""):
@@ -124,6 +125,7 @@ class Translation(Motion):
 
     name = "translation"
 
+    @keeps_arguments
     def __init__(self, velocity, start=0.0, stop=None):
         super().__init__(start, stop)
         self.velocity = _vector("translation.velocity", velocity, "m/s")
@@ -143,6 +145,7 @@ class Rotation(Motion):
 
     name = "rotation"
 
+    @keeps_arguments
     def __init__(self, axis, angular_velocity=None, point=(0.0, 0.0, 0.0), rpm=None,
                  start=0.0, stop=None):
         super().__init__(start, stop)
@@ -176,6 +179,7 @@ class Vibration(Motion):
 
     name = "vibration"
 
+    @keeps_arguments
     def __init__(self, direction, amplitude, frequency, phase=0.0, start=0.0, stop=None):
         super().__init__(start, stop)
         self.direction = _axis("vibration.direction", direction)
@@ -229,6 +233,7 @@ class Table(Motion):
 
     name = "table"
 
+    @keeps_arguments
     def __init__(self, times, positions=None, rotations=None, point=(0.0, 0.0, 0.0), start=0.0):
         super().__init__(start, None)
         times = np.asarray(times, dtype=np.float64).reshape(-1)
@@ -308,6 +313,7 @@ class Composed(Motion):
 
     name = "composed"
 
+    @keeps_arguments
     def __init__(self, motions):
         motions = list(motions)
         if not motions or not all(isinstance(m, Motion) for m in motions):

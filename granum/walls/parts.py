@@ -7,16 +7,37 @@ cylindrical section above), ``flat_bottom_hopper`` (a cylinder standing on a dis
 central orifice), ``drum`` (a closed cylinder) and ``chute`` (an inclined channel with sides).
 Curved parts take ``segments`` around the circumference; the triangle size should be a few
 particle diameters or less for curved surfaces to look round to the particles.
+
+Each mesh keeps its ``source`` (``{"part": name, **arguments as given}``), which case files
+write back (``walls[].mesh``); :data:`PARTS` lists the generators by name.
 """
 
 from __future__ import annotations
 
+import functools
 import math
 
 import numpy as np
 
 from ..errors import ConfigurationError, require_positive
+from ..recording import given_arguments
 from .mesh import TriangleMesh
+
+PARTS: dict = {}
+
+
+def _part(function):
+    """Register a generator and label its meshes with the call that made them (the outermost
+    one: ``drum`` calls ``cylinder``, the drum is what was asked for)."""
+
+    @functools.wraps(function)
+    def generator(*args, **kwargs):
+        mesh = function(*args, **kwargs)
+        mesh.source = {"part": function.__name__, **given_arguments(function, args, kwargs)}
+        return mesh
+
+    PARTS[function.__name__] = generator
+    return generator
 
 
 def _vec(key, value):
@@ -62,6 +83,7 @@ def _grid(nu, nv, wrap_u=False):
     return np.asarray(faces, dtype=np.int64)
 
 
+@_part
 def plate(origin, u, v, divisions=(1, 1)) -> TriangleMesh:
     """The parallelogram origin + s·u + t·v, s, t ∈ [0, 1], split into
     ``divisions`` = (nu, nv) × 2 triangles; its normal is u × v."""
@@ -75,6 +97,7 @@ def plate(origin, u, v, divisions=(1, 1)) -> TriangleMesh:
     return TriangleMesh(vertices, _grid(nu, nv))
 
 
+@_part
 def rectangle(center, normal, size, divisions=(1, 1), up=None) -> TriangleMesh:
     """A ``size`` = (a, b) rectangle centred at ``center`` facing ``normal``."""
     center, normal = _vec("rectangle.center", center), _unit("rectangle.normal", normal)
@@ -89,6 +112,7 @@ def rectangle(center, normal, size, divisions=(1, 1), up=None) -> TriangleMesh:
     return plate(center - 0.5 * a * u - 0.5 * b * v, a * u, b * v, divisions)
 
 
+@_part
 def box(lower, upper, divisions=1, open_top: bool = False) -> TriangleMesh:
     """The surface of the box [lower, upper] (its top left out if ``open_top``)."""
     lower, upper = _vec("box.lower", lower), _vec("box.upper", upper)
@@ -109,6 +133,7 @@ def box(lower, upper, divisions=1, open_top: bool = False) -> TriangleMesh:
     return faces[0].merged(*faces[1:])
 
 
+@_part
 def disc(center, normal, radius, inner_radius=0.0, segments=48, rings=None) -> TriangleMesh:
     """A flat disc of ``radius`` facing ``normal``, with a central hole of ``inner_radius``
     (an orifice) if > 0; ``rings`` radial divisions (default: about square triangles)."""
@@ -143,6 +168,7 @@ def disc(center, normal, radius, inner_radius=0.0, segments=48, rings=None) -> T
     return TriangleMesh(np.asarray(vertices), np.asarray(faces, dtype=np.int64))
 
 
+@_part
 def cone(base, axis, radius_base, radius_top, height, segments=48, divisions=None
          ) -> TriangleMesh:
     """Lateral surface of a frustum: radius ``radius_base`` at ``base``, ``radius_top`` at
@@ -173,6 +199,7 @@ def cone(base, axis, radius_base, radius_top, height, segments=48, divisions=Non
     return mesh
 
 
+@_part
 def cylinder(base, axis, radius, length, segments=48, divisions=None, caps=False
              ) -> TriangleMesh:
     """Lateral surface of a cylinder (closed with flat ends if ``caps``)."""
@@ -186,6 +213,7 @@ def cylinder(base, axis, radius, length, segments=48, divisions=None, caps=False
     return mesh
 
 
+@_part
 def drum(center, axis, radius, length, segments=64, divisions=None) -> TriangleMesh:
     """A closed rotating-drum shell centred at ``center`` (cylinder with both ends)."""
     center, axis = _vec("drum.center", center), _unit("drum.axis", axis)
@@ -193,6 +221,7 @@ def drum(center, axis, radius, length, segments=64, divisions=None) -> TriangleM
                     caps=True)
 
 
+@_part
 def hopper(orifice_diameter, top_diameter, cone_height, cylinder_height=0.0,
            center=(0.0, 0.0, 0.0), axis=(0.0, 0.0, 1.0), segments=48) -> TriangleMesh:
     """A conical hopper: an orifice of ``orifice_diameter`` at ``center`` opening upward along
@@ -210,6 +239,7 @@ def hopper(orifice_diameter, top_diameter, cone_height, cylinder_height=0.0,
     return mesh
 
 
+@_part
 def flat_bottom_hopper(diameter, height, orifice_diameter, center=(0.0, 0.0, 0.0),
                        segments=48) -> TriangleMesh:
     """A flat-bottomed cylindrical silo: a disc at ``center`` (normal +z) with a central
@@ -226,6 +256,7 @@ def flat_bottom_hopper(diameter, height, orifice_diameter, center=(0.0, 0.0, 0.0
     return bottom.merged(wall)
 
 
+@_part
 def chute(origin, length, width, angle, side_height=0.0, direction=(1.0, 0.0, 0.0),
           divisions=(1, 1)) -> TriangleMesh:
     """An inclined chute: a floor of ``length`` × ``width`` starting at ``origin`` (middle of

@@ -53,8 +53,9 @@ def _tables(mesh, radius=0.01):
 def _contacts(tables, pair_props, x, r):
     t = tables
     kept, lost = mk.mesh_contacts(x[0], x[1], x[2], r, 0, 0, pair_props, t.material, t.tri,
-                                  t.tri_wall, t.grid_f, t.grid_i, t.cell_start, t.cell_tris,
-                                  t.contact_tri, t.contact_normal, t.contact_history,
+                                  t.tri_plane, t.tri_wall, t.grid_f, t.grid_i, t.cell_start,
+                                  t.cell_tris, t.contact_tri, t.contact_normal,
+                                  t.contact_history,
                                   t.cand_f[0], t.cand_i[0], t.cand_h[0])
     rows = [t.cand_i[0, q, 2] for q in range(kept)]
     return [(t.cand_f[0, m, 0], t.cand_f[0, m, 1:4].copy(), t.cand_i[0, m, 1]) for m in rows]
