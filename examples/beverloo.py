@@ -1,13 +1,11 @@
 """Validation: Beverloo's law for a flat-bottomed hopper (Beverloo, Leniger & van de Velde
 1961, Chem. Eng. Sci. 15:260).
 
-Runs the discharge of ``examples/hopper_discharge.py`` in a wider silo (90 mm) for four
-orifice diameters (5.25 to 7.5 bead diameters: clear of the intermittent flow near 4.5, and
-the silo at least three orifices wide — Beverloo's law holds away from the silo wall; a 33 mm
-orifice, 2.7 orifices from the wall, flowed 5 % below the law), with glass-bead friction 0.3,
-measures
-each steady mass flow rate (a line through the cumulative discharged mass, checked for
-linearity: r² close to 1) and fits
+Runs the discharge of ``examples/hopper_discharge.py`` in a wide silo (220 mm, 120 mm of 4 mm
+glass beads, about 58,000) for four orifice diameters from 6 to 18 bead diameters (24 to
+72 mm; the silo at least three orifices wide, as Beverloo's law holds away from the silo
+wall), with glass-bead friction 0.3, measures each steady mass flow rate (a line through the
+cumulative discharged mass, checked for linearity: r² close to 1) and fits
 
     W = C ρ_b √g (D₀ - k d)^n
 
@@ -15,7 +13,7 @@ first with n = 5/2 (giving C and k, which Beverloo et al. found at C ≈ 0.55–
 k ≈ 1.3–2.9 for their seeds and sands), then with n free. Prints the figures and writes
 out/examples/beverloo/summary.json and the hopper plot.
 
-    python examples/beverloo.py               # about 15 minutes on 2 cores
+    python examples/beverloo.py               # about 20 minutes on 2 cores
 """
 
 from __future__ import annotations
@@ -29,16 +27,20 @@ except ImportError:  # run as a script
     import _common
     import hopper_discharge
 
-ORIFICES = (21e-3, 24e-3, 27e-3, 30e-3)
+ORIFICES = (24e-3, 40e-3, 56e-3, 72e-3)
 PUBLISHED = {"C": (0.55, 0.65), "k": (1.3, 2.9)}
 
 
-SILO_DIAMETER = 0.09
+SILO_DIAMETER = 0.22
+SILO_HEIGHT = 0.15
+FILL_HEIGHT = 0.12
 FRICTION = 0.3
 
 
-def validate(args, orifices=ORIFICES, duration=0.8):
+def validate(args, orifices=ORIFICES, duration=0.5):
     hopper_discharge.SILO_DIAMETER = SILO_DIAMETER
+    hopper_discharge.SILO_HEIGHT = SILO_HEIGHT
+    hopper_discharge.FILL_HEIGHT = FILL_HEIGHT
     results, fit = hopper_discharge.sweep(orifices, args, duration=duration, friction=FRICTION)
     report = {"orifices_mm": [o * 1e3 for o in orifices],
               "rates_g_per_s": [r["rate"] * 1e3 for r in results],

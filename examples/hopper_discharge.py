@@ -44,7 +44,8 @@ BEAD_BEAD = dict(restitution=0.5, friction=0.4, rolling_friction=0.02)
 
 
 def build(orifice, threads=None, seed=3, friction=0.4):
-    domain = ((-0.05, -0.05, 0.0), (0.05, 0.05, BOTTOM + SILO_HEIGHT + 0.005))
+    half = max(0.05, SILO_DIAMETER / 2 + 0.01)
+    domain = ((-half, -half, 0.0), (half, half, BOTTOM + SILO_HEIGHT + 0.005))
     sim = gr.Simulation(domain=gr.Box(*domain), threads=threads, seed=seed,
                         contact=gr.ContactModel(**_common.CONTACT))
     glass = sim.add_material(gr.Material("glass", **GLASS))
@@ -63,7 +64,7 @@ def build(orifice, threads=None, seed=3, friction=0.4):
     sim.fill_lattice(lower, upper, spacing, BEAD, glass, jitter=0.4)
     rho = np.hypot(sim.particles.position[:, 0], sim.particles.position[:, 1])
     sim.remove_particles(rho > SILO_DIAMETER / 2 - 2.4e-3)
-    outlet = sim.add_outlet(gr.Outlet(gr.BoxRegion((-0.05, -0.05, 0.0), (0.05, 0.05, 0.012)),
+    outlet = sim.add_outlet(gr.Outlet(gr.BoxRegion((-half, -half, 0.0), (half, half, 0.012)),
                                       interval=2e-3))
     return sim, gate, outlet
 
@@ -76,7 +77,9 @@ def discharge(orifice, args, settle=0.3, duration=0.5, friction=0.4):
     region = gr.CylinderRegion((0, 0, BOTTOM + 0.01), (0, 0, 1), SILO_DIAMETER / 2 - 0.006,
                                0.03)
     bulk = gr.analysis.packing(s.position, s.radius, s.mass, region).bulk_density
-    gate.motion = gr.Translation((1.0, 0, 0), start=sim.time, stop=sim.time + 0.05)
+    # the gate slides at 1 m/s until it has cleared the orifice
+    travel = max(0.05, orifice + 0.02)
+    gate.motion = gr.Translation((1.0, 0, 0), start=sim.time, stop=sim.time + travel)
     opened = sim.time
     _common.advance(sim, duration, args)
     history = outlet.history

@@ -6,8 +6,8 @@
 # 4 mm while a gate plate closes the orifice. At t = 0.5 s the gate slides away at 1 m/s and an
 # outlet below the hopper deletes the beads that fall out, counting their mass. The discharge
 # rate, the slope of mass_in_domain in series.csv from t = 0.7 s (outlet.history in Python), is
-# 0.080 kg/s; Beverloo's law with the C = 0.567, k = 1.53 and bulk density 1474 kg/m^3 of
-# examples/beverloo.py gives 0.083 kg/s. About 30 s on one thread.
+# 0.080 kg/s; Beverloo's law with the C = 0.588, k = 1.55 and bulk density 1475 kg/m^3 of
+# examples/beverloo.py gives 0.085 kg/s. About 30 s on one thread.
 #
 # Glass beads: density 2500 kg/m^3, Poisson ratio 0.3; Young's modulus scaled down to 10 MPa
 # (flow rates of stiff grains do not depend on it in this range, and the time step stays large).

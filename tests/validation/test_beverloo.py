@@ -1,8 +1,8 @@
 """Beverloo's law for a flat-bottomed hopper (Beverloo, Leniger & van de Velde 1961, Chem. Eng.
 Sci. 15:260): W = C ρ_b √g (D₀ - k d)^{5/2} with C ≈ 0.55–0.65 and k ≈ 1.3–2.9.
 
-The full sweep (four orifices, examples/beverloo.py) is slow: ``make validate``. The default
-run only checks that the case builds and steps.
+The full sweep (four orifices of 6–18 bead diameters, examples/beverloo.py, ~20 min) is slow:
+``make validate``. The default run only checks that the case builds and steps.
 """
 
 import sys
