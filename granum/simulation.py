@@ -649,12 +649,21 @@ class Simulation:
             neighbor.carry_wall_history(old_of_new, old_walls[0], old_walls[1], old_walls[2],
                                         wall_start, wall_index, wall_history, wall_touching)
         self._wall_list = (wall_start, wall_index, wall_history, wall_touching)
-        self._chunk_rows = neighbor.balanced_chunks(row_start, self._threads)
-        self._late = neighbor.late_particles(row_start, neighbors, self._chunk_rows)
+        self._split_rows()
         self._position_at_build = state.position.copy()
         self._stats["rebuilds"] += 1
         self._walls.reindex(old_of_new if carry else np.full(n, -1, dtype=np.int64))
         self._walls.on_rebuild()
+
+    def _split_rows(self, chunk_rows=None):
+        """Split the neighbour list's rows into one chunk per thread (or take ``chunk_rows``),
+        and find the particles an earlier chunk lists (``neighbor.late_particles``): derived
+        from the list and the chunks, so recomputed whenever either is replaced."""
+        row_start, neighbors = self._nlist[:2]
+        if chunk_rows is None:
+            chunk_rows = neighbor.balanced_chunks(row_start, self._threads)
+        self._chunk_rows = chunk_rows
+        self._late = neighbor.late_particles(row_start, neighbors, chunk_rows)
 
     def _compute_forces(self):
         """Forces of the initial state (step 0; the laws also set up their history here, e.g.
@@ -906,8 +915,9 @@ class Simulation:
             elif isinstance(value, np.ndarray):
                 value = np.array(value, copy=True, order="C")
             self._set_restart_value(name, value)
+        # the restored list and chunks replace those the preparation built: split again
+        self._split_rows(self._chunk_rows if same_threads else None)
         if not same_threads:
-            self._chunk_rows = neighbor.balanced_chunks(self._nlist[0], self._threads)
             self._chunk_contacts[:] = 0
             self._chunk_contacts[0] = int(np.sum(snapshot["engine"].get("_chunk_contacts", 0)))
         if float(snapshot["dt"]) != self._dt:

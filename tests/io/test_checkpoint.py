@@ -79,12 +79,16 @@ def test_resumed_simulation_object_matches_and_restores_engine_state(tmp_path):
         assert np.array_equal(wa.force, wc.force)
 
 
-def test_restore_does_not_resort_or_rebuild(tmp_path):
-    sim = gr.Simulation.from_case(small_case())
+@pytest.mark.parametrize("threads", [1, 2])
+def test_restore_does_not_resort_or_rebuild(tmp_path, threads):
+    sim = gr.Simulation.from_case(small_case(threads=threads))
     sim.run(steps=300)
     path = checkpoint.save(sim, tmp_path / "c.h5", "hash")
-    again = gr.Simulation.from_case(small_case())
+    again = gr.Simulation.from_case(small_case(threads=threads))
     checkpoint.restore(again, path, "hash")
+    # the particles the pair loop must not finish early belong to the restored list and chunks
+    for x, y in zip(again._late, sim._late, strict=True):
+        assert np.array_equal(x, y)
     assert np.array_equal(again.particles.ids, sim.particles.ids)  # the sorted slot order
     assert np.array_equal(again._position_at_build, sim._position_at_build)
     assert np.array_equal(again._nlist[2], sim._nlist[2])  # contact history
