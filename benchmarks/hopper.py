@@ -5,26 +5,32 @@ Case: glass-like spheres, radius uniform in [1.4, 1.6] mm, ρ = 2500 kg/m³, E =
 ν = 0.3, e = 0.5, μ = 0.5, Hertz–Mindlin; hopper of 150 mm diameter, 150 mm cylindrical
 section over a 100 mm cone to a 30 mm orifice; dt = 0.2 × Rayleigh. The spheres start on a
 jittered lattice in the cylindrical section and fall; after ``--settle`` untimed steps the
-benchmark times ``--steps`` steps of the discharge, then times the same number of steps with
-the mesh contacts switched off (the triangles removed from the kernel's tables) to give the
-share of the step spent on wall (mesh) contacts.
+benchmark times ``--steps`` steps of the discharge, then goes back to the same state (a
+checkpoint) and times the same steps with the mesh contacts switched off (the triangles removed
+from the kernel's tables) to give the share of the step spent on wall (mesh) contacts. Both
+runs start from the same state: a draining hopper changes quickly (particles leave, the order
+of the particles in memory ages), so timing one after the other would not compare like with
+like.
 
     python benchmarks/hopper.py                       # all threads
     python benchmarks/hopper.py --threads 1 --steps 200 --settle 500
 
-Prints particle-steps per second, the wall-contact share, triangles, particles and the mean
-number of triangles a particle looks at per step.
+Prints particle-steps per second, the wall-contact share, triangles, particles, how many
+particles have triangles in their lists and the mean list length.
 """
 
 from __future__ import annotations
 
 import argparse
 import json
+import tempfile
 import time
+from pathlib import Path
 
 import numpy as np
 
 import granum as gr
+from granum.io import checkpoint
 
 RADIUS = (1.4e-3, 1.6e-3)
 TOP, ORIFICE, CONE, CYLINDER = 0.15, 0.03, 0.10, 0.15
@@ -73,18 +79,17 @@ def main(argv=None):
     compile_seconds = time.perf_counter() - started
     sim.run(steps=args.settle)
     tables = sim._walls
-    lookups = []
-    p = sim.particles.position
-    for x in p[:: max(1, len(p) // 2000)]:
-        from granum.kernels.mesh import mesh_cell_of
-
-        cell = mesh_cell_of(x[0], x[1], x[2], tables.grid_f, tables.grid_i)
-        lookups.append(0 if cell < 0 else tables.cell_start[cell + 1] - tables.cell_start[cell])
+    lengths = np.diff(tables.list_start)
     n = len(sim.particles)
-    t0 = time.perf_counter()
-    sim.run(steps=args.steps)
-    full = time.perf_counter() - t0
-    hopper_force = hopper.force.copy()
+    with tempfile.TemporaryDirectory() as folder:
+        state = checkpoint.save(sim, Path(folder) / "state.h5")
+        t0 = time.perf_counter()
+        sim.run(steps=args.steps)
+        full = time.perf_counter() - t0
+        hopper_force = hopper.force.copy()
+        discharged = float(sim._outlets[0].mass)
+        checkpoint.restore(sim, state)
+    tables = sim._walls  # the restore built new wall tables
     saved = tables.tri
     tables.tri = np.zeros((0, 3, 3))  # mesh contacts off (timing only)
     t0 = time.perf_counter()
@@ -97,9 +102,10 @@ def main(argv=None):
         "particle_steps_per_second": n * args.steps / full,
         "particle_steps_per_second_without_mesh": n * args.steps / without,
         "wall_contact_share": max(0.0, 1.0 - without / full),
-        "mean_triangles_per_lookup": float(np.mean(lookups)),
+        "particles_near_the_mesh": int(np.count_nonzero(lengths)),
+        "mean_triangles_listed": float(lengths[lengths > 0].mean()) if lengths.any() else 0.0,
         "mesh_grid_cells": int(np.prod(tables.grid_i)), "mesh_cell_size": float(tables.grid_f[3]),
-        "discharged_mass": float(sim._outlets[0].mass), "compile_and_build_seconds":
+        "discharged_mass": discharged, "compile_and_build_seconds":
         compile_seconds, "hopper_force_z": float(hopper_force[2]),
     }
     print(json.dumps(report, indent=2))

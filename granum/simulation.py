@@ -392,8 +392,7 @@ class Simulation:
 
     def _plan_walls(self, steps: int) -> int:
         """Steps the next compiled chunk may take with moving walls (their poses tabled for
-        each step); renews the lists or the triangle bins first when a wall used up its
-        displacement budget."""
+        each step); rebuilds the lists first when a wall used up its displacement budget."""
         if self._walls.stale():  # a wall's motion was set between runs: new tables
             smallest, largest = self._radius_range()
             self._prepare_walls(smallest, largest)
@@ -406,13 +405,10 @@ class Simulation:
         steps = min(steps, 1000)  # pose tables of at most 1000 rows (tens of kB per wall)
         renewed = 0
         while True:
-            planned, rebuild, rebin = tables.plan_chunk(self.time, self._dt, steps)
-            if not (rebuild or rebin) or renewed > 2:
+            planned, rebuild = tables.plan_chunk(self.time, self._dt, steps)
+            if not rebuild or renewed > 2:
                 break
-            if rebuild:
-                self._rebuild(sort=False)
-            if rebin:
-                tables.rebin()
+            self._rebuild(sort=False)
             renewed += 1
         planned = max(planned, 1)
         if not self._kernel_moves_walls:
@@ -652,8 +648,9 @@ class Simulation:
         self._split_rows()
         self._position_at_build = state.position.copy()
         self._stats["rebuilds"] += 1
-        self._walls.reindex(old_of_new if carry else np.full(n, -1, dtype=np.int64))
-        self._walls.on_rebuild()
+        old_of_new = old_of_new if carry else np.full(n, -1, dtype=np.int64)
+        self._walls.reindex(old_of_new)
+        self._walls.on_rebuild(state.position, state.radius, old_of_new)
 
     def _split_rows(self, chunk_rows=None):
         """Split the neighbour list's rows into one chunk per thread (or take ``chunk_rows``),
@@ -819,6 +816,7 @@ class Simulation:
     _RESTART_STATE = ("_nlist", "_wall_list", "_wall_history", "_position_at_build",
                       "_wall_load", "_chunk_rows", "_chunk_contacts", "_row_capacity",
                       "_walls.contact_tri", "_walls.contact_normal", "_walls.contact_history",
+                      "_walls.list_start", "_walls.list_tris", "_walls.list_position",
                       # the cell grid, resized as factories and outlets change the count: it
                       # orders the spatial sort
                       "_cell_size", "_dims", "_cells_sized_for")

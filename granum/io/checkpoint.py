@@ -291,6 +291,17 @@ def restore(simulation, path, case_hash: str | None = None) -> dict:
     snapshot = load(path, case_hash)
     simulation._restore(snapshot)
     restore_machines(simulation, snapshot["machines"])
+    if "_walls.list_start" not in snapshot["engine"]:
+        # written before the particles' triangle lists were saved: search them at the
+        # restored positions and poses, a skin wider (a particle may still move a skin from
+        # here before its next rebuild: half back to its build position, half beyond)
+        tables = simulation._walls
+        extra = tables.list_extra
+        tables.list_extra = extra + tables.skin
+        try:
+            tables.on_rebuild(simulation.particles.position, simulation.particles.radius)
+        finally:
+            tables.list_extra = extra
     return snapshot
 
 

@@ -29,11 +29,19 @@ step to step. A new contact takes the history of the old one on the same triangl
 that, of an unmatched old one on the same wall whose normal is within ``MATCH_COSINE``, so the
 tangential spring of a sphere rolling or sliding from triangle to triangle is carried over.
 
-Binning. A uniform grid covers the triangles' bounding box grown by ``margin`` (≥ largest
-radius + reach + the distance the mesh may move before it is binned again); each triangle is
-listed in every cell whose centre is within ``margin`` + half a cell diagonal of it, so a
-particle looks only at the triangles of the cell holding its centre, and a particle outside the
-grid at none.
+Finding triangles. At every neighbour-list build each particle gets the list of triangles whose
+closest point lies within its radius + the largest reach + the skin (+ the slack of a moving
+mesh) of its centre (:func:`build_triangle_list`); each step it looks only at its own list,
+like its particle and wall candidate lists. The list stays valid for as long as the others: a
+particle moves less than half the skin before the next build, and a moving mesh less than half
+the skin + its slack (the host plans rebuilds for it, granum.walls.tables); a particle that
+moved less than half the skin since its row was searched keeps that row. The build finds the
+triangles through a uniform grid over the triangles' bounding box grown by a margin (≥ the list
+radius + the slack by which a moving mesh may have moved since it was binned): each triangle is
+listed in every cell whose centre is within the margin + half a cell diagonal of it, so a point
+looks only at the triangles of its cell. Per step a particle then tests only its own list (hopper
+benchmark: 4.7 triangles per particle near the mesh), each with a few dot products (the
+triangle's plane and edge planes, ``triangle_plane``) unless it lies beside the triangle.
 """
 
 import math
@@ -107,10 +115,20 @@ def _closest_on(tri, t, px, py, pz):
                                      tri[t, 2, 0], tri[t, 2, 1], tri[t, 2, 2])
 
 
+# Columns of a triangle's plane row (``tri_plane``): unit normal (0:3) and offset (3), then for
+# each edge (ab, bc, ca) its in-plane outward unit normal and offset (4:8, 8:12, 12:16).
+PLANE_WIDTH = 16
+
+
 @njit(cache=True)
 def triangle_plane(tri, t, planes):
-    """Unit normal and offset (n · a) of triangle t's plane into ``planes[t]``; all zero for a
-    degenerate triangle, which the plane test then never rejects."""
+    """Plane and edge planes of triangle t into ``planes[t]`` (columns: ``PLANE_WIDTH``).
+
+    The edge planes let a point be classified without the closest-point search: with h its
+    height over the plane and e the largest signed distance to an edge plane, the squared
+    distance to the triangle is at least h² + max(e, 0)², and the closest point is the
+    point's projection when e ≤ 0 (the face region). A degenerate triangle gets a zero normal
+    and edge offsets of -inf: every point is infinitely outside it (never a candidate)."""
     ux = tri[t, 1, 0] - tri[t, 0, 0]
     uy = tri[t, 1, 1] - tri[t, 0, 1]
     uz = tri[t, 1, 2] - tri[t, 0, 2]
@@ -129,6 +147,44 @@ def triangle_plane(tri, t, planes):
     planes[t, 1] = ny
     planes[t, 2] = nz
     planes[t, 3] = nx * tri[t, 0, 0] + ny * tri[t, 0, 1] + nz * tri[t, 0, 2]
+    for e in range(3):
+        a = e
+        b = (e + 1) % 3
+        ex = tri[t, b, 0] - tri[t, a, 0]
+        ey = tri[t, b, 1] - tri[t, a, 1]
+        ez = tri[t, b, 2] - tri[t, a, 2]
+        # edge × normal points out of the triangle for counter-clockwise vertices about n
+        mx = ey * nz - ez * ny
+        my = ez * nx - ex * nz
+        mz = ex * ny - ey * nx
+        edge = math.sqrt(mx * mx + my * my + mz * mz)
+        column = 4 + 4 * e
+        if length > 0.0 and edge > 0.0:
+            mx /= edge
+            my /= edge
+            mz /= edge
+            planes[t, column] = mx
+            planes[t, column + 1] = my
+            planes[t, column + 2] = mz
+            planes[t, column + 3] = mx * tri[t, a, 0] + my * tri[t, a, 1] + mz * tri[t, a, 2]
+        else:
+            planes[t, column] = 0.0
+            planes[t, column + 1] = 0.0
+            planes[t, column + 2] = 0.0
+            planes[t, column + 3] = -math.inf
+
+
+@njit(cache=True, inline="always")
+def outside_edges(planes, t, x, y, z):
+    """Largest signed in-plane distance of point (x, y, z) beyond triangle t's edges (≤ 0 in
+    the face region; see ``triangle_plane``)."""
+    out = -math.inf
+    for column in range(4, PLANE_WIDTH, 4):
+        e = (planes[t, column] * x + planes[t, column + 1] * y + planes[t, column + 2] * z
+             - planes[t, column + 3])
+        if e > out:
+            out = e
+    return out
 
 
 @njit(parallel=True, cache=True)
@@ -154,44 +210,60 @@ def mesh_cell_of(x, y, z, grid_f, grid_i):
 
 
 @njit(cache=True)
-def gather_candidates(xi, yi, zi, ri, mat_i, pair_props, wall_material, tri, tri_plane,
-                      tri_wall, grid_f, grid_i, cell_start, cell_tris, cand_f, cand_i):
-    """Every triangle of the particle's cell closer than radius + reach: writes
-    (overlap, n, point) into ``cand_f`` and (triangle, region) into ``cand_i``.
+def gather_candidates(i, xi, yi, zi, ri, mat_i, pair_props, wall_material, tri, tri_plane,
+                      tri_wall, row_start, tris, cand_f, cand_i, has_reach):
+    """Every triangle of particle i's list (``tris[row_start[i]:row_start[i + 1]]``) closer
+    than radius + reach: writes (overlap, n, point) into ``cand_f`` and (triangle, region) into
+    ``cand_i``, in the list's (ascending triangle) order.
 
-    A triangle whose plane is already out of reach is skipped before the closest-point test
-    (the distance to a triangle is at least the distance to its plane): on a hopper wall most
-    of a cell's triangles are for particles near, not touching, the wall (hopper benchmark:
-    the gathering took half the mesh time).
+    The triangle's plane and edge planes (``triangle_plane``) reject a triangle out of reach
+    and find a face contact with a few dot products; only points beside the triangle (edge
+    and vertex regions) need the closest-point search.
+
+    Without long-range laws (``has_reach`` false: no pair acts beyond contact) the reach is
+    the radius, and the triangle's wall and material are not looked up.
 
     Returns the number found (may exceed the scratch capacity: only the first ones are kept)."""
-    cell = mesh_cell_of(xi, yi, zi, grid_f, grid_i)
-    if cell < 0:
-        return 0
     capacity = cand_f.shape[0]
     found = 0
-    for s in range(cell_start[cell], cell_start[cell + 1]):
-        t = cell_tris[s]
-        reach = ri + pair_props[mat_i, wall_material[tri_wall[t]], PAIR_REACH_COLUMN]
-        if abs(tri_plane[t, 0] * xi + tri_plane[t, 1] * yi + tri_plane[t, 2] * zi
-               - tri_plane[t, 3]) >= reach:
+    reach = ri
+    for s in range(row_start[i], row_start[i + 1]):
+        t = tris[s]
+        if has_reach:
+            reach = ri + pair_props[mat_i, wall_material[tri_wall[t]], PAIR_REACH_COLUMN]
+        height = (tri_plane[t, 0] * xi + tri_plane[t, 1] * yi + tri_plane[t, 2] * zi
+                  - tri_plane[t, 3])
+        if abs(height) >= reach:
             continue
-        qx, qy, qz, region = _closest_on(tri, t, xi, yi, zi)
-        dx = qx - xi
-        dy = qy - yi
-        dz = qz - zi
-        dist2 = dx * dx + dy * dy + dz * dz
-        if dist2 >= reach * reach:
-            continue
-        dist = math.sqrt(dist2)
-        if dist > 1e-12 * ri:
-            nx = dx / dist
-            ny = dy / dist
-            nz = dz / dist
-        else:  # centre on the triangle: push along the face normal
-            nx = -tri_plane[t, 0]
-            ny = -tri_plane[t, 1]
-            nz = -tri_plane[t, 2]
+        out = outside_edges(tri_plane, t, xi, yi, zi)
+        if out <= 0.0:  # face region: the closest point is the projection
+            dist = abs(height)
+            qx = xi - height * tri_plane[t, 0]
+            qy = yi - height * tri_plane[t, 1]
+            qz = zi - height * tri_plane[t, 2]
+            region = REGION_FACE
+            # towards the plane; a centre on the plane is pushed along the face normal
+            side = 1.0 if height < 0.0 else -1.0
+            nx = side * tri_plane[t, 0]
+            ny = side * tri_plane[t, 1]
+            nz = side * tri_plane[t, 2]
+        else:
+            if height * height + out * out >= reach * reach:
+                continue
+            qx, qy, qz, region = _closest_on(tri, t, xi, yi, zi)
+            dist2 = (qx - xi) ** 2 + (qy - yi) ** 2 + (qz - zi) ** 2
+            if dist2 >= reach * reach:
+                continue
+            dist = math.sqrt(dist2)
+            if dist > 1e-12 * ri:
+                inverse = 1.0 / dist
+                nx = (qx - xi) * inverse
+                ny = (qy - yi) * inverse
+                nz = (qz - zi) * inverse
+            else:  # centre on the triangle's boundary: push along the face normal
+                nx = -tri_plane[t, 0]
+                ny = -tri_plane[t, 1]
+                nz = -tri_plane[t, 2]
         if found < capacity:
             cand_f[found, 0] = ri - dist
             cand_f[found, 1] = nx
@@ -339,14 +411,15 @@ def store_contacts(i, kept, cand_f, cand_i, history, contact_tri, contact_normal
 
 @njit(cache=True)
 def mesh_contacts(xi, yi, zi, ri, mat_i, i, pair_props, wall_material, tri, tri_plane, tri_wall,
-                  grid_f, grid_i, cell_start, cell_tris, contact_tri, contact_normal,
-                  contact_history, cand_f, cand_i, cand_h):
+                  row_start, tris, contact_tri, contact_normal, contact_history, cand_f, cand_i,
+                  cand_h):
     """Gather, select and match the mesh contacts of particle i (the stepper then applies the
-    contact law to each row q < kept: candidate ``cand_i[q, 2]``, history ``cand_h[q]``).
+    contact law to each row q < kept: candidate ``cand_i[q, 2]``, history ``cand_h[q]``; it
+    runs the same steps, with a shortcut for a lone contact that persists).
 
     Returns (kept, lost): lost counts candidates beyond the scratch capacity."""
-    found = gather_candidates(xi, yi, zi, ri, mat_i, pair_props, wall_material, tri, tri_plane,
-                              tri_wall, grid_f, grid_i, cell_start, cell_tris, cand_f, cand_i)
+    found = gather_candidates(i, xi, yi, zi, ri, mat_i, pair_props, wall_material, tri,
+                              tri_plane, tri_wall, row_start, tris, cand_f, cand_i, True)
     count = min(found, cand_f.shape[0])
     kept = select_contacts(count, ri, cand_f, cand_i, tri)
     match_history(i, kept, cand_f, cand_i, tri_wall, contact_tri, contact_normal,
@@ -413,6 +486,85 @@ def bin_triangles(tri, margin, grid_f, grid_i):
     fill = counts[:ncells].copy()
     _bin_pass(tri, margin, grid_f, grid_i, counts, cell_tris, fill, True)
     return counts, cell_tris
+
+
+@njit(cache=True, inline="always")
+def _scan_triangles(x, y, z, cutoff, tri, tri_plane, grid_f, grid_i, cell_start, cell_tris,
+                    out, write):
+    cell = mesh_cell_of(x, y, z, grid_f, grid_i)
+    if cell < 0:
+        return 0
+    found = 0
+    for s in range(cell_start[cell], cell_start[cell + 1]):
+        t = cell_tris[s]
+        height = (tri_plane[t, 0] * x + tri_plane[t, 1] * y + tri_plane[t, 2] * z
+                  - tri_plane[t, 3])
+        if abs(height) >= cutoff:
+            continue
+        beside = outside_edges(tri_plane, t, x, y, z)
+        if beside > 0.0:  # beside the triangle (in the face region its distance is |height|)
+            if height * height + beside * beside >= cutoff * cutoff:
+                continue
+            qx, qy, qz, _ = _closest_on(tri, t, x, y, z)
+            if (qx - x) ** 2 + (qy - y) ** 2 + (qz - z) ** 2 >= cutoff * cutoff:
+                continue
+        if write:
+            out[found] = t
+        found += 1
+    return found
+
+
+@njit(parallel=True, cache=True)
+def build_triangle_list(position, radius, extra, keep_within, old_of_new, old_start, old_tris,
+                        old_position, tri, tri_plane, grid_f, grid_i, cell_start, cell_tris):
+    """Particle–triangle candidate list in CSR form: (row_start (N+1,), triangles (M,),
+    list_position (N, 3)): the triangles whose closest point is within radius + ``extra`` of
+    ``list_position[i]``, each row in ascending triangle order (the order of the cell lists,
+    ``bin_triangles``).
+
+    A particle that was particle ``old_of_new[i]`` of the old list and is still within
+    ``keep_within`` of the position its old row was found at keeps that row (and position);
+    the others are searched again at their current position. With ``keep_within`` = half the
+    skin and rows found within radius + reach + skin, a kept row holds every triangle the
+    particle can touch until the next build (it moves less than half the skin before it), as
+    long as the mesh does not move (the host passes a negative ``keep_within`` for moving
+    meshes). Hopper benchmark: a rebuild every 7 steps, and the full search was 2.7 ms of it."""
+    n = position.shape[0]
+    counts = np.zeros(n + 1, dtype=np.int64)
+    kept = np.zeros(n, dtype=np.bool_)
+    list_position = np.empty((n, 3))
+    dummy = np.empty(0, dtype=np.int64)
+    limit = keep_within * keep_within if keep_within >= 0.0 else -1.0
+    for i in prange(n):
+        oi = old_of_new[i]
+        if oi >= 0 and oi < old_position.shape[0]:
+            moved = ((position[i, 0] - old_position[oi, 0]) ** 2
+                     + (position[i, 1] - old_position[oi, 1]) ** 2
+                     + (position[i, 2] - old_position[oi, 2]) ** 2)
+            kept[i] = moved <= limit
+        if kept[i]:
+            for a in range(3):
+                list_position[i, a] = old_position[oi, a]
+            counts[i + 1] = old_start[oi + 1] - old_start[oi]
+        else:
+            for a in range(3):
+                list_position[i, a] = position[i, a]
+            counts[i + 1] = _scan_triangles(position[i, 0], position[i, 1], position[i, 2],
+                                            radius[i] + extra, tri, tri_plane, grid_f, grid_i,
+                                            cell_start, cell_tris, dummy, False)
+    for i in range(n):
+        counts[i + 1] += counts[i]
+    triangles = np.empty(counts[n], dtype=np.int64)
+    for i in prange(n):
+        if kept[i]:
+            first = old_start[old_of_new[i]]
+            for q in range(counts[i + 1] - counts[i]):
+                triangles[counts[i] + q] = old_tris[first + q]
+        else:
+            _scan_triangles(position[i, 0], position[i, 1], position[i, 2], radius[i] + extra,
+                            tri, tri_plane, grid_f, grid_i, cell_start, cell_tris,
+                            triangles[counts[i]:counts[i + 1]], True)
+    return counts, triangles, list_position
 
 
 # ---- prescribed motion: per-step poses -------------------------------------------------------

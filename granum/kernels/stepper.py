@@ -15,9 +15,9 @@ One step (velocity Verlet; Euler and leapfrog differ only in ``_move_particle``)
    j > i) writes into its own force/torque buffer, Newton's third law applied in place; wall
    contacts of the chunk's own particles follow. No two chunks write to the same buffer, so there
    is no race, and the sums are in a fixed order: the same chunk count gives the same numbers.
-   Walls are visited through a per-particle candidate list built with the neighbour list; mesh
-   walls through the triangle grid, one contact per touching feature (``_mesh_forces``,
-   granum.kernels.mesh).
+   Walls are visited through a per-particle candidate list built with the neighbour list, mesh
+   walls through a per-particle triangle list built with it too, one contact per touching
+   feature (``_mesh_forces``, granum.kernels.mesh).
 3. Once row i is done, particle i has its whole load (unless an earlier chunk lists it: a
    "late" particle), so the pair loop closes its step right there — the final half kick, the
    finiteness check, and inside a chunk of steps step 1 of the next step — while its state is in
@@ -48,7 +48,13 @@ from granum.kernels.codes import (
     STATUS_REBUILD,
     VELOCITY_VERLET,
 )
-from granum.kernels.mesh import mesh_cell_of, mesh_contacts, pose_walls, store_contacts
+from granum.kernels.mesh import (
+    gather_candidates,
+    match_history,
+    pose_walls,
+    select_contacts,
+    store_contacts,
+)
 from granum.kernels.placeholder_contact import contact_force  # granum:contact-import
 from granum.kernels.walls import wall_contact
 
@@ -412,10 +418,10 @@ def _pair_forces(dt, position, velocity, angular_velocity, force, torque, radius
                 tix += tx
                 tiy += ty
                 tiz += tz
-            if has_mesh and _near_mesh(i, xi, yi, zi, mesh):
+            if has_mesh and _near_mesh(i, mesh):
                 mfx, mfy, mfz, mtx, mty, mtz, touched = _mesh_forces(
                     i, c, dt, xi, yi, zi, ri, mi, mat_i, velocity, angular_velocity, pair_props,
-                    wall_motion, wall_material, mesh, wbuf)
+                    wall_motion, wall_material, mesh, wbuf, has_reach)
                 fix += mfx
                 fiy += mfy
                 fiz += mfz
@@ -456,31 +462,52 @@ def _pair_forces(dt, position, velocity, angular_velocity, force, torque, radius
 
 
 @njit(cache=True, inline="always")
-def _near_mesh(i, xi, yi, zi, mesh):
-    """Whether particle i visits the mesh this step: its cell of the triangle grid lists
-    triangles, or it holds mesh contacts to close. Checked in the pair loop itself, because a
-    call of ``_mesh_forces`` (which takes the mesh arrays) for every particle and step cost
-    more than the contacts on the hopper benchmark."""
-    if mesh[6][i, 0] >= 0:
-        return True
-    cell = mesh_cell_of(xi, yi, zi, mesh[2], mesh[3])
-    return cell >= 0 and mesh[4][cell + 1] > mesh[4][cell]
+def _near_mesh(i, mesh):
+    """Whether particle i visits the mesh this step: its triangle list is not empty, or it
+    holds mesh contacts to close. Checked in the pair loop itself, because a call of
+    ``_mesh_forces`` (which takes the mesh arrays) for every particle and step cost more than
+    the contacts on the hopper benchmark."""
+    return mesh[3][i + 1] > mesh[3][i] or mesh[5][i, 0] >= 0
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _mesh_forces(i, c, dt, xi, yi, zi, ri, mi, mat_i, velocity, angular_velocity, pair_props,
-                 wall_motion, wall_material, mesh, wbuf):
+                 wall_motion, wall_material, mesh, wbuf, has_reach):
     """Contacts of particle i with the triangles of mesh walls (granum.kernels.mesh: one
     contact per touching feature, history carried per particle–triangle contact). Returns the
-    force and torque on i, the number of contacts and of candidates that did not fit."""
-    (tri, tri_wall, grid_f, grid_i, cell_start, cell_tris, contact_tri, contact_normal,
-     contact_history, cand_f, cand_i, cand_h, lost, tri_plane) = mesh
+    force and torque on i and the number of contacts.
+
+    Most particles near a wall touch one triangle, the one they touched the step before: then
+    there is nothing to match or store, and the law updates the stored history in place (the
+    same numbers as the general path). Hopper benchmark, one step: of ~3,900 particles with
+    triangles listed, 923 touch none, 2,892 keep their one contact, 70 take the general path;
+    the shortcut took the mesh part of the step from ~860 to ~430 ns per listed particle."""
+    (tri, tri_wall, tri_plane, row_start, tris, contact_tri, contact_normal, contact_history,
+     cand_f, cand_i, cand_h, lost) = mesh
     cf = cand_f[c]
     ci = cand_i[c]
-    ch = cand_h[c]
-    kept, dropped = mesh_contacts(xi, yi, zi, ri, mat_i, i, pair_props, wall_material, tri,
-                                  tri_plane, tri_wall, grid_f, grid_i, cell_start, cell_tris,
-                                  contact_tri, contact_normal, contact_history, cf, ci, ch)
+    found = gather_candidates(i, xi, yi, zi, ri, mat_i, pair_props, wall_material, tri,
+                              tri_plane, tri_wall, row_start, tris, cf, ci, has_reach)
+    if found == 0:
+        if contact_tri[i, 0] >= 0:
+            store_contacts(i, 0, cf, ci, cand_h[c], contact_tri, contact_normal,
+                           contact_history)
+        return 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0
+    if found == 1:  # one candidate is one contact: nothing to select
+        kept = 1
+        ci[0, 2] = 0
+    else:
+        kept = select_contacts(min(found, cf.shape[0]), ri, cf, ci, tri)
+    m = ci[0, 2]
+    # the contact of the step before, and only it: its history is updated in place
+    in_place = (kept == 1 and found <= cf.shape[0] and contact_tri[i, 0] == ci[m, 0]
+                and contact_tri[i, 1] < 0)
+    if in_place:
+        history = contact_history[i]
+    else:
+        history = cand_h[c]
+        match_history(i, kept, cf, ci, tri_wall, contact_tri, contact_normal, contact_history,
+                      history)
     fix = 0.0
     fiy = 0.0
     fiz = 0.0
@@ -488,14 +515,14 @@ def _mesh_forces(i, c, dt, xi, yi, zi, ri, mi, mat_i, velocity, angular_velocity
     tiy = 0.0
     tiz = 0.0
     contacts = 0
-    for q in range(kept):
+    for q in range(kept):  # one call site: the laws are inlined once
         m = ci[q, 2]
         w = tri_wall[ci[m, 0]]
         mat_w = wall_material[w]
         fx, fy, fz, tx, ty, tz = _wall_contact_load(
             i, w, mat_i, mat_w, cf[m, 0], cf[m, 1], cf[m, 2], cf[m, 3], cf[m, 4], cf[m, 5],
-            cf[m, 6], ri, mi, dt, velocity, angular_velocity, pair_props, wall_motion, ch, q,
-            wbuf)
+            cf[m, 6], ri, mi, dt, velocity, angular_velocity, pair_props, wall_motion, history,
+            q, wbuf)
         if cf[m, 0] > 0.0:
             contacts += 1
         fix += fx
@@ -504,9 +531,15 @@ def _mesh_forces(i, c, dt, xi, yi, zi, ri, mi, mat_i, velocity, angular_velocity
         tix += tx
         tiy += ty
         tiz += tz
-    dropped += store_contacts(i, kept, cf, ci, ch, contact_tri, contact_normal, contact_history)
-    if dropped > 0:
-        lost[c] += dropped
+    if in_place:
+        for a in range(3):
+            contact_normal[i, 0, a] = cf[m, 1 + a]
+    else:
+        dropped = max(found - cf.shape[0], 0)
+        dropped += store_contacts(i, kept, cf, ci, history, contact_tri, contact_normal,
+                                  contact_history)
+        if dropped > 0:
+            lost[c] += dropped
     return fix, fiy, fiz, tix, tiy, tiz, contacts
 
 
@@ -526,7 +559,7 @@ def _pose(k, motion, moving, wall_kind, wall_geometry, wall_motion, mesh):
     if moving:
         pose_table, motion_table, wall_moving, geometry_ref, tri_ref = motion
         pose_walls(k, pose_table, motion_table, wall_moving, wall_kind, geometry_ref,
-                   wall_geometry, wall_motion, tri_ref, mesh[0], mesh[1], mesh[13])
+                   wall_geometry, wall_motion, tri_ref, mesh[0], mesh[1], mesh[2])
 
 
 @njit(cache=True)

@@ -9,8 +9,8 @@ wall at its row-k pose at step k (:func:`granum.kernels.mesh.pose_walls`), so ge
 contact velocities are exact at every step whatever the motion; the host never has to stop the
 kernel every step. Chunks end early only when a moving wall has used up its displacement
 budget: half the skin since the last neighbour-list build (the particle–wall candidate lists
-stay valid because a particle moves less than half the skin too), or the binning slack of a
-moving mesh since its triangles were last binned.
+stay valid because a particle moves less than half the skin too; a mesh's triangle lists, built
+with a slack, once it moved half the skin + that slack).
 
 A motion that moves a wall more than ``max_step_fraction`` × the smallest particle radius in
 one step is refused with the limit (a wall that jumps by a sizeable fraction of the typical
@@ -82,13 +82,17 @@ class WallTables:
             self.tri_ref = np.zeros((0, 3, 3))
             self.tri_wall = np.zeros(0, dtype=np.int64)
         self.tri = self.tri_ref.copy()
-        self.tri_plane = np.zeros((self.tri.shape[0], 4))  # unit normal, offset (kernels.mesh)
+        self.tri_plane = np.zeros((self.tri.shape[0], mesh_kernels.PLANE_WIDTH))  # kernels.mesh
         self.update_planes()
-        # a moving mesh is re-binned once it has moved by ``slack``; a mesh that never moves
-        # needs none, and a smaller margin lists fewer far triangles per cell
+        # Per-particle triangle lists reach radius + reach + skin + slack; a moving mesh gets a
+        # slack, so that it may move half the skin + the slack before the lists are rebuilt
+        # (a drum or an auger would otherwise force a rebuild every half skin of its motion).
+        # The grid that builds the lists is renewed once a mesh moved by the slack, so its
+        # margin covers the list radius + the slack; a mesh that never moves needs none.
         moving_mesh = any(self.moving[i] for i in mesh_walls)
         self.slack = max(float(largest_radius), float(skin)) if moving_mesh else 0.0
-        self.margin = float(largest_radius) + float(reach) + self.slack
+        self.list_extra = float(reach) + float(skin) + self.slack
+        self.margin = float(largest_radius) + self.list_extra + self.slack
         self.slots = max(int(history_slots), 1)
         self.nchunks = int(nchunks)
         if (previous is not None and previous.tri.shape == self.tri.shape
@@ -111,6 +115,9 @@ class WallTables:
         self.grid_i = np.ones(3, dtype=np.int64)
         self.cell_start = np.zeros(2, dtype=np.int64)
         self.cell_tris = np.zeros(0, dtype=np.int64)
+        self.list_start = np.zeros(n_particles + 1, dtype=np.int64)
+        self.list_tris = np.zeros(0, dtype=np.int64)
+        self.list_position = np.zeros((0, 3))  # where each particle's row was searched
         self._pose = [(np.eye(3), np.zeros(3)) for _ in self.walls]
         self.pose_table = np.zeros((1, n, 12))
         self.motion_table = np.zeros((1, n, WALL_MOTION_WIDTH))
@@ -137,9 +144,9 @@ class WallTables:
 
     def mesh_arrays(self) -> tuple:
         """The mesh tuple the stepper takes."""
-        return (self.tri, self.tri_wall, self.grid_f, self.grid_i, self.cell_start,
-                self.cell_tris, self.contact_tri, self.contact_normal, self.contact_history,
-                self.cand_f, self.cand_i, self.cand_h, self.lost, self.tri_plane)
+        return (self.tri, self.tri_wall, self.tri_plane, self.list_start, self.list_tris,
+                self.contact_tri, self.contact_normal, self.contact_history, self.cand_f,
+                self.cand_i, self.cand_h, self.lost)
 
     def update_planes(self) -> None:
         """Recompute the triangles' planes after ``tri`` was changed on the host (the kernel
@@ -208,21 +215,20 @@ class WallTables:
             return np.abs(delta).sum(axis=2).max(axis=1)
         return np.linalg.norm(delta, axis=2).max(axis=1)
 
-    def plan_chunk(self, time: float, dt: float, steps: int) -> tuple[int, bool, bool]:
+    def plan_chunk(self, time: float, dt: float, steps: int) -> tuple[int, bool]:
         """Fill the motion tables for up to ``steps`` steps from ``time``.
 
-        Returns (steps, rebuild, rebin): the steps planned, and whether the neighbour lists
-        (``rebuild``) or the triangle bins (``rebin``) must be renewed before them (the caller
-        renews them and plans again)."""
+        Returns (steps, rebuild): the steps planned, and whether the neighbour, wall and
+        triangle lists must be rebuilt before them (the caller rebuilds and plans again)."""
         moving = np.flatnonzero(self.moving)
         n = len(self.walls)
         if steps <= 0 or moving.size == 0:
-            return steps, False, False
+            return steps, False
         times = time + dt * np.arange(1, steps + 1)
         self.pose_table = np.zeros((steps, n, 12))
         self.motion_table = np.zeros((steps, n, WALL_MOTION_WIDTH))
         allowed = steps
-        rebuild = rebin = False
+        rebuild = False
         limit = self.max_step_fraction * self.smallest_radius
         for w in moving:
             rotation, offset, omega, velocity, centre = self._states(w, times)
@@ -243,23 +249,16 @@ class WallTables:
                     f"per step; it moves {step_moves[k]:.4g} m in the step ending at "
                     f"t = {times[k]:.6g} s (lower its speed, or dt to ≤ "
                     f"{dt * limit / step_moves[k]:.3g} s)")
-            if self.kind[w] != WALL_MESH:  # meshes are found through their bins, not lists
-                since_build = self._displacement(w, rotation, offset, self._build_pose[w])
-                over = np.flatnonzero(since_build > 0.5 * self.skin)
-                if over.size:
-                    if over[0] == 0:
-                        rebuild = True
-                    allowed = min(allowed, int(over[0]))
-            else:
-                since_bin = self._displacement(w, rotation, offset, self._bin_pose[w])
-                over = np.flatnonzero(since_bin > self.slack)
-                if over.size:
-                    if over[0] == 0:
-                        rebin = True
-                    allowed = min(allowed, int(over[0]))
-        if rebuild or rebin:
-            return 0, rebuild, rebin
-        return allowed, False, False
+            since_build = self._displacement(w, rotation, offset, self._build_pose[w])
+            budget = 0.5 * self.skin + (self.slack if self.kind[w] == WALL_MESH else 0.0)
+            over = np.flatnonzero(since_build > budget)
+            if over.size:
+                if over[0] == 0:
+                    rebuild = True
+                allowed = min(allowed, int(over[0]))
+        if rebuild:
+            return 0, True
+        return allowed, False
 
     def reached(self, steps: int, in_step: bool, kernel_posed: bool) -> None:
         """The kernel completed ``steps`` planned steps of the chunk (and, if ``in_step``,
@@ -274,9 +273,36 @@ class WallTables:
             pose = self.pose_table[row, w]
             self._pose[w] = (pose[0:9].reshape(3, 3).copy(), pose[9:12].copy())
 
-    def on_rebuild(self) -> None:
-        """The neighbour and wall candidate lists were just rebuilt at the current poses."""
+    def on_rebuild(self, position: np.ndarray, radius: np.ndarray, old_of_new=None) -> None:
+        """The neighbour and wall candidate lists were just rebuilt at the current poses:
+        renew the particles' triangle lists (``build_triangle_list``: a particle that moved
+        less than half the skin since its row was searched keeps it; particle i was particle
+        ``old_of_new[i]`` before, -1 or None: search again), re-binning first a mesh that moved
+        more than the slack since it was binned."""
         self._build_pose = list(self._pose)
+        n = position.shape[0]
+        if not self.has_mesh or n == 0:
+            self.list_start = np.zeros(n + 1, dtype=np.int64)
+            self.list_tris = np.zeros(0, dtype=np.int64)
+            self.list_position = np.zeros((0, 3))  # no row to keep at the next build
+            return
+        moving_mesh = False
+        for w in np.flatnonzero(self.moving):
+            if self.kind[w] != WALL_MESH:
+                continue
+            moving_mesh = True
+            rotation, offset = self._pose[w]
+            if self._displacement(w, rotation[None], offset[None], self._bin_pose[w])[0] > \
+                    self.slack:
+                self.rebin()
+                break
+        if old_of_new is None or self.list_position.shape[0] != self.list_start.shape[0] - 1:
+            old_of_new = np.full(n, -1, dtype=np.int64)
+        keep_within = -1.0 if moving_mesh else 0.5 * self.skin
+        self.list_start, self.list_tris, self.list_position = mesh_kernels.build_triangle_list(
+            position, radius, self.list_extra, keep_within, np.asarray(old_of_new, np.int64),
+            self.list_start, self.list_tris, self.list_position, self.tri, self.tri_plane,
+            self.grid_f, self.grid_i, self.cell_start, self.cell_tris)
 
     def rebin(self) -> None:
         """Bin the triangles at their current pose into a grid over their bounding box."""

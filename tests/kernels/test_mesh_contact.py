@@ -1,4 +1,5 @@
-"""Sphere–triangle geometry: closest point, the one-contact-per-feature rule, binning."""
+"""Sphere–triangle geometry: closest point, the one-contact-per-feature rule, binning and the
+per-particle triangle lists."""
 
 import numpy as np
 import pytest
@@ -52,10 +53,10 @@ def _tables(mesh, radius=0.01):
 
 def _contacts(tables, pair_props, x, r):
     t = tables
+    t.on_rebuild(np.array([x], dtype=float), np.array([r]))  # the particle's triangle list
     kept, lost = mk.mesh_contacts(x[0], x[1], x[2], r, 0, 0, pair_props, t.material, t.tri,
-                                  t.tri_plane, t.tri_wall, t.grid_f, t.grid_i, t.cell_start,
-                                  t.cell_tris, t.contact_tri, t.contact_normal,
-                                  t.contact_history,
+                                  t.tri_plane, t.tri_wall, t.list_start, t.list_tris,
+                                  t.contact_tri, t.contact_normal, t.contact_history,
                                   t.cand_f[0], t.cand_i[0], t.cand_h[0])
     rows = [t.cand_i[0, q, 2] for q in range(kept)]
     return [(t.cand_f[0, m, 0], t.cand_f[0, m, 1:4].copy(), t.cand_i[0, m, 1]) for m in rows]
@@ -126,3 +127,31 @@ def test_binning_finds_every_triangle_within_margin():
             q = mk.closest_point_on_triangle(*p, *tri[0], *tri[1], *tri[2])
             if np.linalg.norm(np.array(q[:3]) - p) < tables.margin:
                 assert t in listed
+
+
+def test_triangle_lists_hold_exactly_the_triangles_within_the_list_radius():
+    # the per-step contact search looks only at a particle's list, so a triangle within
+    # radius + reach + skin must be listed; one farther away must not (it would cost a test
+    # per step); compared with brute force over all triangles of a drum
+    mesh = parts.drum((0, 0, 0), (0, 1, 0), 0.2, 0.1, segments=40)
+    tables, _ = _tables(mesh, radius=0.004)
+    rng = np.random.default_rng(5)
+    # half anywhere, half within 5 mm of the shell or its end caps (where lists are not empty)
+    angle = rng.uniform(0, 2 * np.pi, 200)
+    rho = np.where(np.arange(200) < 100, 0.2 + rng.uniform(-0.005, 0.005, 200),
+                   rng.uniform(0, 0.21, 200))
+    axial = np.where(np.arange(200) < 100, rng.uniform(-0.06, 0.06, 200),
+                     rng.choice([-0.05, 0.05], 200) + rng.uniform(-0.005, 0.005, 200))
+    points = np.concatenate([rng.uniform(-0.25, 0.25, size=(200, 3)),
+                             np.stack([rho * np.cos(angle), axial, rho * np.sin(angle)], 1)])
+    radii = rng.uniform(0.002, 0.004, size=400)
+    tables.on_rebuild(points, radii)
+    assert np.count_nonzero(np.diff(tables.list_start)) > 100
+    for i, (p, r) in enumerate(zip(points, radii, strict=True)):
+        listed = tables.list_tris[tables.list_start[i]:tables.list_start[i + 1]]
+        assert np.all(np.diff(listed) > 0)  # ascending: the contact order does not depend on
+        # when the list was built (a restart rebuilds it elsewhere)
+        near = [t for t, tri in enumerate(tables.tri)
+                if np.linalg.norm(np.array(mk.closest_point_on_triangle(
+                    *p, *tri[0], *tri[1], *tri[2])[:3]) - p) < r + tables.list_extra]
+        assert list(listed) == near
