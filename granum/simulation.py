@@ -913,6 +913,9 @@ class Simulation:
             elif isinstance(value, np.ndarray):
                 value = np.array(value, copy=True, order="C")
             self._set_restart_value(name, value)
+        if self._nlist[1].dtype != neighbor.NEIGHBOR_INDEX:  # written with 64-bit indices
+            self._nlist = (self._nlist[0], self._nlist[1].astype(neighbor.NEIGHBOR_INDEX),
+                           *self._nlist[2:])
         # the restored list and chunks replace those the preparation built: split again
         self._split_rows(self._chunk_rows if same_threads else None)
         if not same_threads:

@@ -15,6 +15,10 @@ from numba import njit, prange
 
 from granum.kernels.walls import wall_contact
 
+# Type of the neighbour indices (row entries) of the half list; particle counts stay far below
+# 2**31 on one machine (a billion particles would need ~100 GB for their state alone).
+NEIGHBOR_INDEX = np.int32
+
 
 @njit(cache=True)
 def bin_particles(position, lower, cell_size, dims):
@@ -120,24 +124,26 @@ def build_neighbor_list(position, radius, cutoff_extra, lower, cell_size, dims, 
     One scan of the 27 cells around each particle writes its row into a (N, capacity) scratch
     array, which is then compacted: half the work of counting first and filling second. A row
     longer than ``capacity`` makes a second scan with room for the longest row; callers pass the
-    last longest row plus a margin, so that happens on the first build only.
+    last longest row plus a margin, so that happens on the first build only. Neighbour indices
+    are 32-bit (``NEIGHBOR_INDEX``): the pair loop streams the list every step, and half the
+    bytes keep more of it in cache.
     """
     n = position.shape[0]
     cell_of, cell_start, cell_particles = bin_particles(position, lower, cell_size, dims)
     counts = np.zeros(n + 1, dtype=np.int64)
-    scratch = np.empty((n, max(capacity, 1)), dtype=np.int64)
+    scratch = np.empty((n, max(capacity, 1)), dtype=NEIGHBOR_INDEX)
     _scan_all(position, radius, cutoff_extra, dims, cell_of, cell_start, cell_particles,
               scratch, counts)
     longest = 0
     for i in range(n):
         longest = max(longest, counts[i + 1])
     if longest > capacity:
-        scratch = np.empty((n, longest), dtype=np.int64)
+        scratch = np.empty((n, longest), dtype=NEIGHBOR_INDEX)
         _scan_all(position, radius, cutoff_extra, dims, cell_of, cell_start, cell_particles,
                   scratch, counts)
     for i in range(n):
         counts[i + 1] += counts[i]
-    neighbors = np.empty(counts[n], dtype=np.int64)
+    neighbors = np.empty(counts[n], dtype=NEIGHBOR_INDEX)
     _compact(scratch, counts, neighbors)
     return counts, neighbors, cell_of, longest
 

@@ -41,7 +41,7 @@ import pytest
 
 import granum as gr
 from granum.materials import damping_ratio_from_restitution
-from granum.models.contact.hertz import hertz_normal_force
+from granum.models.contact.hertz import damping_scale, hertz_normal_force
 
 from . import reference as ref
 from .impact import pair_impact, wall_impact
@@ -171,7 +171,8 @@ def test_3_normal_contact_with_different_restitution_coefficients(material):
                                         duration=3.0 * hertz["contact_time"])
         measured = velocity[2] / speed
         beta = damping_ratio_from_restitution(e)
-        expected = ref.reference_restitution(hertz_normal_force.py_func, (modulus_eff, beta),
+        expected = ref.reference_restitution(hertz_normal_force.py_func,
+                                             (modulus_eff, damping_scale(2.0 * modulus_eff, beta)),
                                              False, speed, radius, mass,
                                              hertz["contact_time"])["restitution"]
         bound = beta * math.pi / STEPS_PER_CONTACT * (1.0 + e) + 1e-9
@@ -268,7 +269,8 @@ def test_4_no_slip_limit_of_hertz_mindlin(material):
     def damping(overlap):  # the same restitution damping as the normal law's
         return 2.0 * math.sqrt(5.0 / 6.0) * beta * math.sqrt(stiffness(overlap) * mass)
 
-    limit = ref.plane_impact_no_slip(hertz_normal_force.py_func, (modulus_eff, beta), stiffness,
+    normal = (modulus_eff, damping_scale(2.0 * modulus_eff, beta))
+    limit = ref.plane_impact_no_slip(hertz_normal_force.py_func, normal, stiffness,
                                      damping, -v0[2], v0[0], radius, mass,
                                      hertz["contact_time"], friction=friction)
     assert 3.5 * limit["excess"] / mass <= 0.2 * TOL * v0[0]

@@ -38,7 +38,7 @@ import pytest
 from scipy.optimize import brentq
 
 import granum as gr
-from granum.models.contact.hertz import hertz_normal_force
+from granum.models.contact.hertz import damping_scale, hertz_normal_force
 from granum.models.contact.kuwabara_kono import kuwabara_kono_normal_force
 from granum.models.contact.linear import linear_normal_force
 
@@ -91,7 +91,8 @@ def law(name, e, attraction):
         omega = math.sqrt(15.0 / 8.0) * SPEED / ELASTIC["max_overlap"]
         bound = math.sqrt(5.0 / 6.0) * beta * omega * DT * (1.0 + e)
         return (gr.ContactModel(normal=part, tangential=gr.Mindlin()),
-                hertz_normal_force.py_func, (MODULUS, beta), bound)
+                hertz_normal_force.py_func, (MODULUS, damping_scale(2.0 * MODULUS, beta)),
+                bound)
     if name == "kuwabara_kono":
         constant = kk_constant(e)
         part = gr.KuwabaraKono(dissipative_constant=constant, allow_attraction=attraction)

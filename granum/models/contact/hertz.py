@@ -30,16 +30,26 @@ from .base import LawPart, register
 DAMPING_FACTOR = 2.0 * math.sqrt(5.0 / 6.0)
 
 
+def damping_scale(stiffness_factor: float, damping_ratio: float) -> float:
+    """2 √(5/6) β √(stiffness_factor): the pair constant of the restitution dashpot
+    c = 2 √(5/6) β √(S m*) when S = stiffness_factor × √(R* δ) (Hertz: 2E*; Mindlin: 8G*), so
+    that c = damping_scale × √(m* √(R* δ)). The laws use this form because the normal and the
+    tangential dashpot then share one square root, √(m* √(R* δ)), which the compiler computes
+    once per contact (measured: a few % of the pair loop of the settled bed)."""
+    return DAMPING_FACTOR * damping_ratio * math.sqrt(stiffness_factor)
+
+
 @njit(cache=True, inline="always")
-def hertz_normal_force(overlap, overlap_rate, radius_eff, mass_eff, youngs_eff, damping_ratio,
+def hertz_normal_force(overlap, overlap_rate, radius_eff, mass_eff, youngs_eff, damping,
                        attraction):
+    """Hertz force, S_n and dashpot c; ``damping`` is ``damping_scale(2 E*, β)``."""
     root = math.sqrt(radius_eff * overlap)
     stiffness = 2.0 * youngs_eff * root
-    damping = DAMPING_FACTOR * damping_ratio * math.sqrt(stiffness * mass_eff)
-    force = (2.0 / 3.0) * stiffness * overlap + damping * overlap_rate
+    dashpot = damping * math.sqrt(mass_eff * root)
+    force = (2.0 / 3.0) * stiffness * overlap + dashpot * overlap_rate
     if force < 0.0 and attraction == 0.0:
         force = 0.0
-    return force, stiffness, damping
+    return force, stiffness, dashpot
 
 
 @register
@@ -51,8 +61,9 @@ class Hertz(LawPart):
 
     kind = "normal"
     name = "hertz"
-    properties = ("youngs_eff", "damping_ratio", "attraction")
+    properties = ("youngs_eff", "damping", "attraction")
     force = staticmethod(hertz_normal_force)
 
     def pair_values(self, pair):
-        return {"attraction": 1.0 if self.allow_attraction else 0.0}
+        return {"damping": damping_scale(2.0 * pair.youngs_eff, pair.damping_ratio),
+                "attraction": 1.0 if self.allow_attraction else 0.0}

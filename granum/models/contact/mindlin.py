@@ -19,18 +19,20 @@ from numba import njit
 
 from ...kernels.tangential import project_spring, spring_dashpot_capped
 from .base import LawPart, register
-from .hertz import DAMPING_FACTOR
+from .hertz import damping_scale
 
 
 @njit(cache=True, inline="always")
 def mindlin_tangential_force(nx, ny, nz, vtx, vty, vtz, overlap, normal_force, normal_stiffness,
                              normal_damping, radius_eff, mass_eff, dt, shear_eff, friction,
-                             damping_ratio, sx, sy, sz):
-    stiffness = 8.0 * shear_eff * math.sqrt(radius_eff * overlap)
-    damping = DAMPING_FACTOR * damping_ratio * math.sqrt(stiffness * mass_eff)
+                             damping, sx, sy, sz):
+    """``damping`` is ``hertz.damping_scale(8 G*, β)``: c_t = damping × √(m* √(R* δ))."""
+    root = math.sqrt(radius_eff * overlap)
+    stiffness = 8.0 * shear_eff * root
+    dashpot = damping * math.sqrt(mass_eff * root)
     sx, sy, sz = project_spring(sx, sy, sz, nx, ny, nz)
     limit = friction * max(normal_force, 0.0)
-    return spring_dashpot_capped(sx, sy, sz, vtx, vty, vtz, stiffness, damping, limit, dt)
+    return spring_dashpot_capped(sx, sy, sz, vtx, vty, vtz, stiffness, dashpot, limit, dt)
 
 
 @register
@@ -40,6 +42,9 @@ class Mindlin(LawPart):
 
     kind = "tangential"
     name = "mindlin"
-    properties = ("shear_eff", "friction", "damping_ratio")
+    properties = ("shear_eff", "friction", "damping")
     history = ("spring_x", "spring_y", "spring_z")
     force = staticmethod(mindlin_tangential_force)
+
+    def pair_values(self, pair):
+        return {"damping": damping_scale(8.0 * pair.shear_eff, pair.damping_ratio)}
