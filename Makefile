@@ -13,8 +13,11 @@ $(STAMP): pyproject.toml
 	$(BIN)/python -m pip install --quiet -e '.[dev]'
 	touch $(STAMP)
 
+# Two workers: most of the suite's time is compiling kernels (one per law combination, a
+# single-threaded job), so two processes halve it; a test file stays on one worker, so the
+# kernels its tests share are compiled once.
 test: $(STAMP)
-	$(BIN)/python -m pytest -q
+	$(BIN)/python -m pytest -q -n 2 --dist loadfile
 
 validate: $(STAMP)
 	$(BIN)/python -m pytest -q -m slow
