@@ -10,7 +10,8 @@ checkpoint) and times the same steps with the mesh contacts switched off (the tr
 from the kernel's tables) to give the share of the step spent on wall (mesh) contacts. Both
 runs start from the same state: a draining hopper changes quickly (particles leave, the order
 of the particles in memory ages), so timing one after the other would not compare like with
-like.
+like. The pair of runs is repeated ``--rounds`` times, alternating, and the medians are
+reported: this machine's speed drifts by tens of per cent within minutes.
 
     python benchmarks/hopper.py                       # all threads
     python benchmarks/hopper.py --threads 1 --steps 200 --settle 500
@@ -72,6 +73,8 @@ def main(argv=None):
     parser.add_argument("--settle", type=int, default=7000)
     parser.add_argument("--segments", type=int, default=160)
     parser.add_argument("--count", type=int, default=50_000)
+    parser.add_argument("--rounds", type=int, default=3,
+                        help="alternating with/without-mesh timings; medians are reported")
     args = parser.parse_args(argv)
     started = time.perf_counter()
     sim, hopper = build(args.threads, args.segments, args.count)
@@ -81,27 +84,33 @@ def main(argv=None):
     tables = sim._walls
     lengths = np.diff(tables.list_start)
     n = len(sim.particles)
+    full_times, without_times = [], []
     with tempfile.TemporaryDirectory() as folder:
         state = checkpoint.save(sim, Path(folder) / "state.h5")
-        t0 = time.perf_counter()
-        sim.run(steps=args.steps)
-        full = time.perf_counter() - t0
-        hopper_force = hopper.force.copy()
-        discharged = float(sim._outlets[0].mass)
-        checkpoint.restore(sim, state)
-    tables = sim._walls  # the restore built new wall tables
-    saved = tables.tri
-    tables.tri = np.zeros((0, 3, 3))  # mesh contacts off (timing only)
-    t0 = time.perf_counter()
-    sim.run(steps=args.steps)
-    without = time.perf_counter() - t0
-    tables.tri = saved
+        for _ in range(args.rounds):  # alternate, so that a slow spell of the machine hits both
+            checkpoint.restore(sim, state)
+            t0 = time.perf_counter()
+            sim.run(steps=args.steps)
+            full_times.append(time.perf_counter() - t0)
+            hopper_force = hopper.force.copy()
+            discharged = float(sim._outlets[0].mass)
+            checkpoint.restore(sim, state)
+            tables = sim._walls  # the restore built new wall tables
+            saved = tables.tri
+            tables.tri = np.zeros((0, 3, 3))  # mesh contacts off (timing only)
+            t0 = time.perf_counter()
+            sim.run(steps=args.steps)
+            without_times.append(time.perf_counter() - t0)
+            tables.tri = saved
+    full = float(np.median(full_times))
+    without = float(np.median(without_times))
     report = {
         "particles": n, "triangles": int(saved.shape[0]), "threads": sim._threads,
         "dt": sim._dt, "steps_timed": args.steps,
         "particle_steps_per_second": n * args.steps / full,
         "particle_steps_per_second_without_mesh": n * args.steps / without,
         "wall_contact_share": max(0.0, 1.0 - without / full),
+        "ratio_per_round": [w / f for f, w in zip(full_times, without_times, strict=True)],
         "particles_near_the_mesh": int(np.count_nonzero(lengths)),
         "mean_triangles_listed": float(lengths[lengths > 0].mean()) if lengths.any() else 0.0,
         "mesh_grid_cells": int(np.prod(tables.grid_i)), "mesh_cell_size": float(tables.grid_f[3]),

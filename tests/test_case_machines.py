@@ -344,13 +344,20 @@ def test_machine_case_runs_inserts_and_discharges():
 
 
 @needs_mesh_kernel
-def test_restart_continues_factories_outlets_and_moving_walls_identically(tmp_path):
+@pytest.mark.parametrize("saved_lists", [True, False], ids=["current", "without-triangle-lists"])
+def test_restart_continues_factories_outlets_and_moving_walls_identically(tmp_path, saved_lists):
     whole = gr.Simulation.from_case(machine_case())
     whole.run(steps=600)
     first = gr.Simulation.from_case(machine_case())
     first.run(steps=230)  # between insertions and outlet checks
     assert 0 < first._outlets[0].count < 4
     path = checkpoint.save(first, tmp_path / "checkpoint.h5", "hash")
+    if not saved_lists:  # as written before the triangle lists were saved: searched at restore
+        import h5py
+
+        with h5py.File(path, "r+") as handle:
+            for name in ("list_start", "list_tris", "list_position"):
+                del handle[f"engine/_walls.{name}"]
     resumed = gr.Simulation.from_case(machine_case())
     checkpoint.restore(resumed, path, "hash")
     resumed.run(steps=370)

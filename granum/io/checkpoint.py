@@ -292,16 +292,9 @@ def restore(simulation, path, case_hash: str | None = None) -> dict:
     simulation._restore(snapshot)
     restore_machines(simulation, snapshot["machines"])
     if "_walls.list_start" not in snapshot["engine"]:
-        # written before the particles' triangle lists were saved: search them at the
-        # restored positions and poses, a skin wider (a particle may still move a skin from
-        # here before its next rebuild: half back to its build position, half beyond)
-        tables = simulation._walls
-        extra = tables.list_extra
-        tables.list_extra = extra + tables.skin
-        try:
-            tables.on_rebuild(simulation.particles.position, simulation.particles.radius)
-        finally:
-            tables.list_extra = extra
+        # written before the particles' triangle lists were saved: search them where the
+        # restored neighbour list was built, which is what that build would have listed
+        simulation._walls.on_rebuild(simulation._position_at_build, simulation.particles.radius)
     return snapshot
 
 

@@ -187,6 +187,32 @@ def outside_edges(planes, t, x, y, z):
     return out
 
 
+@njit(cache=True, inline="always")
+def nearest_within(tri, tri_plane, t, x, y, z, cutoff):
+    """Whether triangle t comes closer than ``cutoff`` to point (x, y, z), and if so whether
+    the point lies over the face (``over_face``: the closest point is its projection), the
+    closest point, its region, the distance, and the point's height over the plane.
+
+    The plane and edge planes (``triangle_plane``) reject a triangle out of reach and give the
+    face point with a few dot products; only a point beside the triangle (edge and vertex
+    regions) needs Ericson's closest-point search."""
+    height = (tri_plane[t, 0] * x + tri_plane[t, 1] * y + tri_plane[t, 2] * z
+              - tri_plane[t, 3])
+    if abs(height) >= cutoff:
+        return False, False, 0.0, 0.0, 0.0, REGION_FACE, 0.0, height
+    beside = outside_edges(tri_plane, t, x, y, z)
+    if beside <= 0.0:
+        return (True, True, x - height * tri_plane[t, 0], y - height * tri_plane[t, 1],
+                z - height * tri_plane[t, 2], REGION_FACE, abs(height), height)
+    if height * height + beside * beside >= cutoff * cutoff:
+        return False, False, 0.0, 0.0, 0.0, REGION_FACE, 0.0, height
+    qx, qy, qz, region = _closest_on(tri, t, x, y, z)
+    dist2 = (qx - x) ** 2 + (qy - y) ** 2 + (qz - z) ** 2
+    if dist2 >= cutoff * cutoff:
+        return False, False, 0.0, 0.0, 0.0, REGION_FACE, 0.0, height
+    return True, False, qx, qy, qz, region, math.sqrt(dist2), height
+
+
 @njit(parallel=True, cache=True)
 def triangle_planes(tri, planes):
     """``triangle_plane`` of every triangle (host side, after the triangles were moved)."""
@@ -216,9 +242,8 @@ def gather_candidates(i, xi, yi, zi, ri, mat_i, pair_props, wall_material, tri, 
     than radius + reach: writes (overlap, n, point) into ``cand_f`` and (triangle, region) into
     ``cand_i``, in the list's (ascending triangle) order.
 
-    The triangle's plane and edge planes (``triangle_plane``) reject a triangle out of reach
-    and find a face contact with a few dot products; only points beside the triangle (edge
-    and vertex regions) need the closest-point search.
+    Each listed triangle is tested with ``nearest_within`` (a few dot products unless the
+    centre lies beside it).
 
     Without long-range laws (``has_reach`` false: no pair acts beyond contact) the reach is
     the radius, and the triangle's wall and material are not looked up.
@@ -231,39 +256,25 @@ def gather_candidates(i, xi, yi, zi, ri, mat_i, pair_props, wall_material, tri, 
         t = tris[s]
         if has_reach:
             reach = ri + pair_props[mat_i, wall_material[tri_wall[t]], PAIR_REACH_COLUMN]
-        height = (tri_plane[t, 0] * xi + tri_plane[t, 1] * yi + tri_plane[t, 2] * zi
-                  - tri_plane[t, 3])
-        if abs(height) >= reach:
+        near, over_face, qx, qy, qz, region, dist, height = nearest_within(
+            tri, tri_plane, t, xi, yi, zi, reach)
+        if not near:
             continue
-        out = outside_edges(tri_plane, t, xi, yi, zi)
-        if out <= 0.0:  # face region: the closest point is the projection
-            dist = abs(height)
-            qx = xi - height * tri_plane[t, 0]
-            qy = yi - height * tri_plane[t, 1]
-            qz = zi - height * tri_plane[t, 2]
-            region = REGION_FACE
+        if over_face:
             # towards the plane; a centre on the plane is pushed along the face normal
             side = 1.0 if height < 0.0 else -1.0
             nx = side * tri_plane[t, 0]
             ny = side * tri_plane[t, 1]
             nz = side * tri_plane[t, 2]
-        else:
-            if height * height + out * out >= reach * reach:
-                continue
-            qx, qy, qz, region = _closest_on(tri, t, xi, yi, zi)
-            dist2 = (qx - xi) ** 2 + (qy - yi) ** 2 + (qz - zi) ** 2
-            if dist2 >= reach * reach:
-                continue
-            dist = math.sqrt(dist2)
-            if dist > 1e-12 * ri:
-                inverse = 1.0 / dist
-                nx = (qx - xi) * inverse
-                ny = (qy - yi) * inverse
-                nz = (qz - zi) * inverse
-            else:  # centre on the triangle's boundary: push along the face normal
-                nx = -tri_plane[t, 0]
-                ny = -tri_plane[t, 1]
-                nz = -tri_plane[t, 2]
+        elif dist > 1e-12 * ri:
+            inverse = 1.0 / dist
+            nx = (qx - xi) * inverse
+            ny = (qy - yi) * inverse
+            nz = (qz - zi) * inverse
+        else:  # centre on the triangle's boundary: push along the face normal
+            nx = -tri_plane[t, 0]
+            ny = -tri_plane[t, 1]
+            nz = -tri_plane[t, 2]
         if found < capacity:
             cand_f[found, 0] = ri - dist
             cand_f[found, 1] = nx
@@ -497,17 +508,8 @@ def _scan_triangles(x, y, z, cutoff, tri, tri_plane, grid_f, grid_i, cell_start,
     found = 0
     for s in range(cell_start[cell], cell_start[cell + 1]):
         t = cell_tris[s]
-        height = (tri_plane[t, 0] * x + tri_plane[t, 1] * y + tri_plane[t, 2] * z
-                  - tri_plane[t, 3])
-        if abs(height) >= cutoff:
+        if not nearest_within(tri, tri_plane, t, x, y, z, cutoff)[0]:
             continue
-        beside = outside_edges(tri_plane, t, x, y, z)
-        if beside > 0.0:  # beside the triangle (in the face region its distance is |height|)
-            if height * height + beside * beside >= cutoff * cutoff:
-                continue
-            qx, qy, qz, _ = _closest_on(tri, t, x, y, z)
-            if (qx - x) ** 2 + (qy - y) ** 2 + (qz - z) ** 2 >= cutoff * cutoff:
-                continue
         if write:
             out[found] = t
         found += 1

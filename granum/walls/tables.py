@@ -89,8 +89,8 @@ class WallTables:
         # (a drum or an auger would otherwise force a rebuild every half skin of its motion).
         # The grid that builds the lists is renewed once a mesh moved by the slack, so its
         # margin covers the list radius + the slack; a mesh that never moves needs none.
-        moving_mesh = any(self.moving[i] for i in mesh_walls)
-        self.slack = max(float(largest_radius), float(skin)) if moving_mesh else 0.0
+        self.moving_meshes = [i for i in mesh_walls if self.moving[i]]
+        self.slack = max(float(largest_radius), float(skin)) if self.moving_meshes else 0.0
         self.list_extra = float(reach) + float(skin) + self.slack
         self.margin = float(largest_radius) + self.list_extra + self.slack
         self.slots = max(int(history_slots), 1)
@@ -286,23 +286,18 @@ class WallTables:
             self.list_tris = np.zeros(0, dtype=np.int64)
             self.list_position = np.zeros((0, 3))  # no row to keep at the next build
             return
-        moving_mesh = False
-        for w in np.flatnonzero(self.moving):
-            if self.kind[w] != WALL_MESH:
-                continue
-            moving_mesh = True
-            rotation, offset = self._pose[w]
-            if self._displacement(w, rotation[None], offset[None], self._bin_pose[w])[0] > \
-                    self.slack:
-                self.rebin()
-                break
+        if any(self._displacement(w, self._pose[w][0][None], self._pose[w][1][None],
+                                  self._bin_pose[w])[0] > self.slack
+               for w in self.moving_meshes):
+            self.rebin()
         if old_of_new is None or self.list_position.shape[0] != self.list_start.shape[0] - 1:
             old_of_new = np.full(n, -1, dtype=np.int64)
-        keep_within = -1.0 if moving_mesh else 0.5 * self.skin
+        keep_within = -1.0 if self.moving_meshes else 0.5 * self.skin
         self.list_start, self.list_tris, self.list_position = mesh_kernels.build_triangle_list(
-            position, radius, self.list_extra, keep_within, np.asarray(old_of_new, np.int64),
-            self.list_start, self.list_tris, self.list_position, self.tri, self.tri_plane,
-            self.grid_f, self.grid_i, self.cell_start, self.cell_tris)
+            position, radius, self.list_extra, keep_within,
+            np.asarray(old_of_new, np.int64), self.list_start, self.list_tris,
+            self.list_position, self.tri, self.tri_plane, self.grid_f, self.grid_i,
+            self.cell_start, self.cell_tris)
 
     def rebin(self) -> None:
         """Bin the triangles at their current pose into a grid over their bounding box."""
