@@ -123,6 +123,9 @@ class Simulation:
         self.particles = ParticleState()
         self.time = 0.0
         self.step = 0
+        # simulated time follows from the step count (see _time_at), never from a sum of chunk
+        # lengths: a run split into other chunks (a resumed one) sees the same times to the bit
+        self._time_origin, self._step_origin = 0.0, 0
         self._callbacks: list[_Callback] = []
         self._fills = 0
         self._prepared = False
@@ -405,15 +408,23 @@ class Simulation:
         steps = min(steps, 1000)  # pose tables of at most 1000 rows (tens of kB per wall)
         renewed = 0
         while True:
-            planned, rebuild = tables.plan_chunk(self.time, self._dt, steps)
+            planned, rebuild = tables.plan_chunk(
+                self._time_at(self.step + np.arange(1, steps + 1)), self._dt)
             if not rebuild or renewed > 2:
                 break
             self._rebuild(sort=False)
             renewed += 1
         planned = max(planned, 1)
         if not self._kernel_moves_walls:
-            tables.set_time(self.time + self._dt)
+            tables.set_time(self._time_at(self.step + 1))
         return planned
+
+    def _time_at(self, step):
+        """Simulated time at ``step`` (a number or an array): the time origin plus whole steps
+        of the current dt since it. ``time += steps * dt`` per chunk would round differently
+        when a run is split into other chunks (a resumed run), and wall poses, factory and
+        outlet schedules evaluated at those times would drift apart by the last bit."""
+        return self._time_origin + (step - self._step_origin) * self._dt
 
     @property
     def _kernel_moves_walls(self) -> bool:
@@ -551,7 +562,10 @@ class Simulation:
 
     def _prepare(self):
         self._check_geometry()
-        self._dt = self.dt
+        dt = self.dt
+        if getattr(self, "_dt", None) != dt:  # a new dt counts its steps from now
+            self._time_origin, self._step_origin = self.time, self.step
+        self._dt = dt
         self._threads = self._thread_count()
         numba.set_num_threads(self._threads)
         self._module, self._layout, self._pair_table, self._reach = self._pair_models()
@@ -748,7 +762,7 @@ class Simulation:
                                 self._kernel_moves_walls)
             done += steps
             self.step += steps
-            self.time += steps * self._dt
+            self.time = self._time_at(self.step)
             if status == codes.STATUS_REBUILD:
                 count = self._stats["rebuilds"]
                 self._rebuild(sort=self.sort_every > 0 and count % self.sort_every == 0)
@@ -819,7 +833,9 @@ class Simulation:
                       "_walls.list_start", "_walls.list_tris", "_walls.list_position",
                       # the cell grid, resized as factories and outlets change the count: it
                       # orders the spatial sort
-                      "_cell_size", "_dims", "_cells_sized_for")
+                      "_cell_size", "_dims", "_cells_sized_for",
+                      # where simulated time is counted from (Simulation._time_at)
+                      "_time_origin", "_step_origin")
 
     def _restart_value(self, name):
         owner = self

@@ -1,6 +1,12 @@
 """The contact network as VTK lines: one line per particle pair in contact, between the two
 centres, with the normal force, as a .vtu per frame and a .pvd time series.
 
+A frame of a moment without contacts holds one ``vertex`` cell on the first point (the domain's
+lower corner if there are no particles) with ``first = second = -1`` and zero force and
+overlap, and no line: meshio cannot read a grid without cells back (its VTU reader indexes the
+first cell's type), and ParaView shows the marker as nothing more than a point. Count contacts
+as the ``line`` cells.
+
 The brief asks for .vtp (PolyData); meshio writes no PolyData, so the lines are ``line`` cells
 of an unstructured grid (.vtu), which ParaView shows the same way (colour by ``normal_force``,
 *Tube* filter for thickness). Cell fields: ``normal_force`` (N, the normal law's force: elastic +
@@ -74,7 +80,15 @@ class ContactVTK(FrameSeriesWriter):
         first, second, overlap, slots = contact_pairs(simulation)
         force = normal_forces(simulation, first, second, overlap, slots)
         s = simulation.particles
-        return meshio.Mesh(np.ascontiguousarray(s.position),
-                           [("line", np.stack([first, second], axis=1))],
+        points = np.ascontiguousarray(s.position)
+        if first.size == 0:  # no contact: a marker cell (see the module docstring)
+            if len(points) == 0:
+                points = np.asarray(simulation.domain.lower, dtype=np.float64).reshape(1, 3)
+            none = np.full(1, -1, dtype=s.ids.dtype)
+            return meshio.Mesh(points, [("vertex", np.zeros((1, 1), dtype=np.int64))],
+                               cell_data={"normal_force": [np.zeros(1)],
+                                          "overlap": [np.zeros(1)], "first": [none],
+                                          "second": [none.copy()]})
+        return meshio.Mesh(points, [("line", np.stack([first, second], axis=1))],
                            cell_data={"normal_force": [force], "overlap": [overlap],
                                       "first": [s.ids[first]], "second": [s.ids[second]]})

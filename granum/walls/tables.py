@@ -215,16 +215,19 @@ class WallTables:
             return np.abs(delta).sum(axis=2).max(axis=1)
         return np.linalg.norm(delta, axis=2).max(axis=1)
 
-    def plan_chunk(self, time: float, dt: float, steps: int) -> tuple[int, bool]:
-        """Fill the motion tables for up to ``steps`` steps from ``time``.
+    def plan_chunk(self, times: np.ndarray, dt: float) -> tuple[int, bool]:
+        """Fill the motion tables for the steps ending at ``times`` (s; one per step, computed
+        by the caller from the step numbers so that they do not depend on how a run is cut
+        into chunks).
 
         Returns (steps, rebuild): the steps planned, and whether the neighbour, wall and
         triangle lists must be rebuilt before them (the caller rebuilds and plans again)."""
         moving = np.flatnonzero(self.moving)
         n = len(self.walls)
+        times = np.asarray(times, dtype=np.float64).reshape(-1)
+        steps = times.shape[0]
         if steps <= 0 or moving.size == 0:
             return steps, False
-        times = time + dt * np.arange(1, steps + 1)
         self.pose_table = np.zeros((steps, n, 12))
         self.motion_table = np.zeros((steps, n, WALL_MOTION_WIDTH))
         allowed = steps

@@ -10,6 +10,7 @@ import granum as gr
 from granum.io import checkpoint
 from granum.io.checkpoint import CheckpointError
 from tests.case_helpers import granum, small_case, write_case
+from tests.mesh_kernel import needs_mesh_kernel
 
 
 def _datasets(path):
@@ -158,3 +159,128 @@ def test_cli_resume_errors_are_plain(tmp_path):
     other = write_case(tmp_path / "other.yaml", small_case(run={"steps": 10}, seed=99))
     refused = granum("run", other, "--out", out, "--resume")
     assert refused.returncode == 1 and "belongs to another case" in refused.stderr
+
+
+# -- machines: every wall kind, motion, factory and outlet resumes to the last bit ---------------
+PLATE = {"part": "plate", "origin": [-0.02, -0.02, 0.01], "u": [0.04, 0, 0], "v": [0, 0.04, 0],
+         "divisions": [4, 4]}
+
+
+def _bed(walls, half_width=0.01, bottom=0.0098, velocity=(0.0, 0.0, -2.0)) -> dict:
+    """Some fifty glass beads thrown down (2 m/s) onto ``walls``: they touch them within a
+    few dozen steps, so the walls' poses and velocities enter the forces."""
+    case = {
+        "domain": {"lower": [-0.03, -0.03, 0.0], "upper": [0.03, 0.03, 0.06]},
+        "seed": 3, "threads": 1, "dt": 1e-5, "sort_every": 2,
+        "materials": [
+            {"name": "glass", "density": 2500, "youngs_modulus": 1e7, "poisson_ratio": 0.3},
+            {"name": "steel", "density": 7850, "youngs_modulus": 2e11, "poisson_ratio": 0.3}],
+        "walls": walls,
+        "particles": [{"type": "lattice", "lower": [-0.01, -half_width, bottom],
+                       "upper": [0.01, half_width, 0.03], "spacing": 0.0045, "jitter": 0.2,
+                       "radius": 2e-3, "material": "glass", "velocity": list(velocity)}],
+    }
+    return case
+
+
+def _machine(walls):
+    """The hopper case of tests/test_case_machines.py with other walls: a factory feeds it,
+    an outlet below the orifice deletes the beads that fall through."""
+    from tests.test_case_machines import machine_case
+
+    case = machine_case()
+    case["walls"] = walls
+    # and four beads resting on the hopper's floor, which drags them round
+    case["particles"].append({"type": "explicit", "material": "glass", "radius": 1.5e-3,
+                              "position": [[0.012, 0, 0.0214995], [-0.012, 0, 0.0214995],
+                                           [0, 0.012, 0.0214995], [0, -0.012, 0.0214995]]})
+    return case
+
+
+HOPPER = {"part": "flat_bottom_hopper", "diameter": 0.04, "height": 0.05,
+          "orifice_diameter": 0.016, "center": [0, 0, 0.02], "segments": 24}
+MACHINES = {
+    "plane-translation+cylinder-rotation": _bed([
+        {"type": "plane", "point": [0, 0, 0.01], "normal": [0, 0, 1], "material": "steel",
+         "motion": {"motion": "translation", "velocity": [0.01, 0.0, 0.002]}},
+        {"type": "cylinder", "base": [0, 0, 0], "axis": [0, 0, 1], "radius": 0.0129,
+         "length": 0.06, "material": "steel",
+         "motion": {"motion": "rotation", "axis": [0, 0, 1], "rpm": 60,
+                    "point": [0.0005, 0, 0]}}], velocity=(0.6, 0.6, -2.0)),
+    "static-mesh+plane-vibration": _bed([
+        {"type": "mesh", "mesh": PLATE, "material": "steel"},
+        {"type": "plane", "point": [0, 0.0077, 0], "normal": [0, -1, 0], "material": "steel",
+         "motion": {"motion": "vibration", "direction": [0, 1, 0], "amplitude": 1e-4,
+                    "frequency": 40}}], velocity=(0.6, 0.6, -2.0)),
+    "mesh-vibration": _bed([{"type": "mesh", "mesh": PLATE, "material": "steel",
+                             "motion": {"motion": "vibration", "direction": [0, 0.3, 1],
+                                        "amplitude": 1e-4, "frequency": 50, "phase": 0.3}}]),
+    "mesh-rotation (drum)": _bed([{"type": "mesh", "material": "steel", "mesh": {
+        "part": "drum", "center": [0, 0, 0.0345], "axis": [1, 0, 0], "radius": 0.0245,
+        "length": 0.04, "segments": 32, "divisions": 3},
+        "motion": {"motion": "rotation", "axis": [1, 0, 0], "rpm": 40,
+                   "point": [0, 0, 0.0345]}}], half_width=0.005, bottom=0.0115),
+    "mesh-table": _bed([{"type": "mesh", "mesh": PLATE, "material": "steel", "motion": {
+        "motion": "table", "times": [0, 0.002, 0.005],
+        "positions": [[0, 0, 0], [0, 0, 4e-5], [4e-5, 0, 0]],
+        "rotations": [[0, 0, 0], [0, 0.004, 0], [0.004, 0.004, 0]], "point": [0, 0, 0.01]}}]),
+    "factory+outlet+rotating-hopper": _machine([
+        {"type": "mesh", "mesh": HOPPER, "material": "steel",
+         "motion": {"motion": "rotation", "axis": [0, 0, 1], "rpm": 30}},
+        {"type": "plane", "point": [0, 0, 0], "normal": [0, 0, 1], "material": "steel"}]),
+}
+
+
+def _pieces(seed, total):
+    """Irregular run lengths summing to ``total`` (seeded): a resumed run is cut into other
+    chunks than an uninterrupted one (the runner's chunk follows the particle count)."""
+    rng = np.random.default_rng(seed)
+    out = []
+    while sum(out) < total:
+        out.append(min(int(rng.integers(1, 45)), total - sum(out)))
+    return out
+
+
+def _assert_same_machines(a, b):
+    assert np.array_equal(a.particles.ids, b.particles.ids)
+    for name, values in a.particles.arrays().items():
+        assert np.array_equal(values, b.particles.arrays()[name]), name
+    assert (a.step, a.time) == (b.step, b.time)  # time too: to the last bit
+    for x, y in zip(a._nlist, b._nlist, strict=True):
+        assert np.array_equal(x, y)
+    for fa, fb in zip(a._factories, b._factories, strict=True):
+        assert (fa.inserted, fa.inserted_mass) == (fb.inserted, fb.inserted_mass)
+    for oa, ob in zip(a._outlets, b._outlets, strict=True):
+        assert (oa.mass, oa.count) == (ob.mass, ob.count)
+        for key in ("time", "mass", "count"):
+            assert np.array_equal(oa.history[key], ob.history[key]), key
+    for wa, wb in zip(a.walls, b.walls, strict=True):
+        assert np.array_equal(wa.force, wb.force) and np.array_equal(wa.torque, wb.torque)
+        for key, values in wa.history.to_dict().items():
+            assert np.array_equal(values, wb.history.to_dict()[key]), key
+
+
+@needs_mesh_kernel
+@pytest.mark.parametrize("name", list(MACHINES))
+def test_resumed_machine_repeats_the_uninterrupted_run_to_the_last_bit(tmp_path, name):
+    """N steps at once vs N1 steps, checkpoint, restore into a fresh Simulation and N - N1
+    more in irregular pieces: the same particles, times, wall loads, outlet and factory
+    counts, bit for bit (same thread count)."""
+    case, total, first = MACHINES[name], 420, 157
+    whole = gr.Simulation.from_case(case)
+    whole.run(steps=total)
+    part = gr.Simulation.from_case(case)
+    for steps in _pieces(1, first):
+        part.run(steps=steps)
+    path = checkpoint.save(part, tmp_path / "checkpoint.h5", "hash")
+    resumed = gr.Simulation.from_case(case)
+    checkpoint.restore(resumed, path, "hash")
+    loaded = set()  # the comparison means something only if moving walls carry load
+    resumed.add_callback(lambda s: loaded.update(
+        i for i, w in enumerate(s.walls) if w.motion is not None and np.any(w.force != 0)), 5)
+    for steps in _pieces(2, total - first):
+        resumed.run(steps=steps)
+    assert loaded == {i for i, w in enumerate(resumed.walls) if w.motion is not None}
+    _assert_same_machines(whole, resumed)
+    if resumed._outlets:
+        assert resumed._outlets[0].count > 0 and resumed._factories[0].inserted > 0

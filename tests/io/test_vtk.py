@@ -98,3 +98,29 @@ def test_contact_network_lines_and_normal_forces(run):
     expected = np.maximum(2.0 / 3.0 * stiffness * overlap + damping * rate, 0.0)
     assert np.allclose(force, expected, rtol=1e-12, atol=0)
     assert np.array_equal(normal_forces(sim, first, second, overlap, slots), force)
+
+
+@pytest.mark.parametrize("particles", [2, 0])
+def test_contact_frame_without_contacts_is_read_back(tmp_path, particles):
+    """meshio reads no grid without cells (it indexes the first cell type), so a frame of a
+    moment without contacts — before a pour lands, or with no particles yet — must still hold
+    a cell: one ``vertex`` marker with first = second = -1 and zero force, no line."""
+    from granum.io import ContactVTK
+
+    steel = gr.Material("steel", 7850, 2e11, 0.3)
+    sim = gr.Simulation(domain=gr.Box((0, 0, 0), (0.1, 0.1, 0.1)), dt=1e-7)
+    sim.add_wall(gr.PlaneWall((0, 0, 0), (0, 0, 1), steel))
+    if particles:  # two beads far apart: no contact
+        sim.add_particles([[0.02, 0.02, 0.05], [0.07, 0.07, 0.05]], 0.003, steel)
+    sim.run(steps=2)
+    writer = ContactVTK(every_steps=1)
+    writer.start(sim, tmp_path)
+    writer.write(sim)
+    mesh = meshio.read(tmp_path / "contacts" / "contacts_0000000002.vtu")
+    assert "line" not in mesh.cells_dict  # no contact line
+    assert [block.type for block in mesh.cells] == ["vertex"]
+    assert len(mesh.points) == max(particles, 1)
+    assert mesh.cell_data["first"][0].tolist() == [-1]
+    assert mesh.cell_data["second"][0].tolist() == [-1]
+    assert mesh.cell_data["normal_force"][0].tolist() == [0.0]
+    assert mesh.cell_data["overlap"][0].tolist() == [0.0]
