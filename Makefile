@@ -24,7 +24,7 @@ validate: $(STAMP)
 
 # Soybeans poured into a box (docs/examples/soybean_box.md): ParaView output under out/.
 demo: $(STAMP)
-	$(BIN)/granum run examples/soybean_box.yaml --out out/soybean_box
+	$(BIN)/granum run examples/soybean_box.yaml --out out/soybean_box --overwrite
 
 # Regenerate the case-file reference from the schema (a test checks it is current).
 case-reference: $(STAMP)

@@ -2,13 +2,22 @@
 
 ::
 
-    granum run CASE [--out DIR] [--threads N] [--resume] [--progress bar|log|none]
+    granum run CASE [--out DIR] [--threads N] [--resume | --overwrite] [--progress bar|log|none]
     granum info CASE [--threads N]
     granum check CASE
 
+``granum run`` refuses an output folder that holds an earlier run's files (a checkpoint,
+summary.json, frames, series.csv) unless given ``--resume`` (continue that run from its
+checkpoint) or ``--overwrite`` (delete granum's own files of that run first — never other
+files — and start afresh); the refusal says how to resume. SIGINT (Ctrl-C) and SIGTERM (how
+batch schedulers stop a job) stop the run at the next chunk boundary with a final checkpoint
+and the resume command; the same signal again stops at once, leaving the last checkpoint.
+
 Exit status: 0 done; 1 a run failed (output not writable, disk full, bad checkpoint, unstable
-state); 2 the case is invalid or the command line is wrong; 130 interrupted (a checkpoint was
-written; the message says how to resume).
+state); 2 the case is invalid or the command line is wrong, including an occupied output
+folder without --resume or --overwrite (nothing was run or changed); 130 stopped by SIGINT,
+143 by SIGTERM (128 + the signal number, the shell's convention; a checkpoint was written and
+the message says how to resume — or, after a second signal, the last checkpoint is intact).
 """
 
 from __future__ import annotations
@@ -20,7 +29,7 @@ from pathlib import Path
 
 EXIT_FAILED = 1
 EXIT_INVALID = 2
-EXIT_INTERRUPTED = 130
+EXIT_INTERRUPTED = 130  # SIGINT; SIGTERM gives 143: 128 + the signal number
 
 
 def _parser() -> argparse.ArgumentParser:
@@ -36,8 +45,12 @@ def _parser() -> argparse.ArgumentParser:
     run.add_argument("case", help="case file (YAML)")
     run.add_argument("--out", help="output folder (default: out/<case name>)")
     run.add_argument("--threads", type=int, help="Numba threads (overrides the case)")
-    run.add_argument("--resume", action="store_true",
-                     help="continue from the checkpoint in the output folder")
+    again = run.add_mutually_exclusive_group()
+    again.add_argument("--resume", action="store_true",
+                       help="continue from the checkpoint in the output folder")
+    again.add_argument("--overwrite", action="store_true",
+                       help="replace an earlier run in the output folder (deletes granum's "
+                            "own files there first, nothing else)")
     run.add_argument("--progress", choices=("auto", "bar", "log", "none"), default="auto",
                      help="progress display (default: a bar on a terminal, log lines "
                           "otherwise)")
@@ -221,7 +234,8 @@ def cmd_run(args) -> int:
     progress = None if args.progress == "none" else args.progress
     print(f"granum: running {args.case}: {len(sim.particles)} particles, output to {out}",
           file=sys.stderr)
-    summary = Runner(sim, out, progress=progress, case_path=args.case).run(resume=args.resume)
+    summary = Runner(sim, out, progress=progress, case_path=args.case,
+                     overwrite=args.overwrite).run(resume=args.resume)
     rate = summary["particle_steps_per_second"]
     print(f"granum: done: step {summary['final']['step']}, t = {summary['final']['time']:.4g} "
           f"s, {summary['wall_seconds']:.1f} s wall, {rate:.3g} particle-steps/s",
@@ -240,6 +254,7 @@ def cmd_run(args) -> int:
 def main(argv: list[str] | None = None) -> int:
     from .case import CaseError
     from .errors import GranumError
+    from .io.run_folder import OccupiedFolderError
     from .runner import Interrupted
 
     args = _parser().parse_args(argv)
@@ -251,14 +266,17 @@ def main(argv: list[str] | None = None) -> int:
         return EXIT_INVALID
     except Interrupted as error:
         sys.stderr.write(f"granum: {error}\n")
-        return EXIT_INTERRUPTED
+        return 128 + error.signal_number
+    except OccupiedFolderError as error:
+        _error(str(error))
+        return EXIT_INVALID
     except GranumError as error:
         _error(str(error))
         return EXIT_FAILED
-    except KeyboardInterrupt:
-        sys.stderr.write("granum: stopped at once (second Ctrl-C); the last checkpoint written "
+    except KeyboardInterrupt as error:
+        sys.stderr.write("granum: stopped at once (second signal); the last checkpoint written "
                          "is intact\n")
-        return EXIT_INTERRUPTED
+        return 128 + getattr(error, "signal_number", 2)
 
 
 if __name__ == "__main__":

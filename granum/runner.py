@@ -5,6 +5,13 @@
     sim = granum.Simulation.from_case("examples/soybean_box.yaml")
     granum.Runner(sim, "out/soybean_box").run()            # or .run(resume=True)
 
+A folder that holds an earlier run's files (a checkpoint, summary.json, frames, series.csv) is
+refused unless the run resumes it or is told ``overwrite=True``, which deletes granum's own files
+of the earlier run first (:mod:`granum.io.run_folder`): nothing is lost by a forgotten
+``--resume``. SIGINT (Ctrl-C) and SIGTERM (how batch schedulers stop a job) both stop the run at
+the next chunk boundary with a final checkpoint and :class:`Interrupted`, which says how to
+resume; a second signal stops at once (:class:`StoppedAtOnce`), the last checkpoint intact.
+
 Every event is placed on an absolute step number: writer ``k`` writes at multiples of its
 interval, the progress check (and the Ctrl-C check) falls at multiples of a chunk length that
 depends only on the particle count. The simulation is therefore advanced in the same pieces in
@@ -26,21 +33,32 @@ from pathlib import Path
 import numpy as np
 
 from .errors import ConfigurationError, GranumError
-from .io import atomic, checkpoint
+from .io import atomic, checkpoint, run_folder
 from .io.base import Writer
 from .io.checkpoint import Checkpoint
 from .io.figures import global_figures, wall_label
 
-SUMMARY = "summary.json"
+SUMMARY = run_folder.SUMMARY
+#: signals that stop a run with a final checkpoint, and how messages name them
+STOP_SIGNALS = {signal.SIGINT: "Ctrl-C (SIGINT)", signal.SIGTERM: "SIGTERM"}
 
 
 class Interrupted(GranumError):
-    """The run was interrupted (Ctrl-C); a checkpoint was written. ``resume_command`` says how
-    to go on."""
+    """The run was stopped by SIGINT or SIGTERM (``signal_number``); a checkpoint was written
+    and the message says how to resume."""
 
-    def __init__(self, message: str, step: int):
+    def __init__(self, message: str, step: int, signal_number: int = signal.SIGINT):
         super().__init__(message)
         self.step = step
+        self.signal_number = int(signal_number)
+
+
+class StoppedAtOnce(KeyboardInterrupt):
+    """A second SIGINT or SIGTERM during a run: stop now, without a final checkpoint."""
+
+    def __init__(self, signal_number: int):
+        super().__init__(signal_number)
+        self.signal_number = int(signal_number)
 
 
 def chunk_steps(particles: int) -> int:
@@ -122,12 +140,15 @@ class Runner:
     outputs, a checkpoint and ``summary.json`` to ``directory``.
 
     ``progress``: ``"auto"`` (bar on a terminal, log lines otherwise), ``"bar"``, ``"log"`` or
-    ``None``. ``case_path`` is only used in messages (how to resume).
+    ``None``. ``case_path`` is only used in messages (how to resume). ``overwrite``: replace an
+    earlier run's files in ``directory`` (otherwise such a folder raises
+    :class:`granum.io.run_folder.OccupiedFolderError`, unless the run resumes).
     """
 
     def __init__(self, simulation, directory, steps: int | None = None,
                  until: float | None = None, progress="auto", stream=None,
-                 log_every: float = 5.0, case_path: str | None = None):
+                 log_every: float = 5.0, case_path: str | None = None,
+                 overwrite: bool = False):
         self.simulation = simulation
         self.directory = Path(directory)
         if steps is None and until is None:
@@ -142,7 +163,9 @@ class Runner:
         self.stream = sys.stderr if stream is None else stream
         self.log_every = log_every
         self.case_path = case_path
+        self.overwrite = bool(overwrite)
         self._interrupted = False
+        self._signal = None
 
     # -- case identity ------------------------------------------------------------------------
     def _case(self):
@@ -155,22 +178,34 @@ class Runner:
         return case_hash(data), dump_case(data)
 
     # -- signals --------------------------------------------------------------------------------
-    def _on_sigint(self, signum, frame):
-        if self._interrupted:  # second Ctrl-C: stop now
-            raise KeyboardInterrupt
+    def _on_signal(self, signum, frame):
+        if self._interrupted:  # a second signal: stop now
+            raise StoppedAtOnce(signum)
         self._interrupted = True
+        self._signal = signum
         try:
-            self.stream.write("\ngranum: interrupt received; stopping at the next step boundary "
-                              "and writing a checkpoint (Ctrl-C again to stop at once)\n")
+            self.stream.write(f"\ngranum: {STOP_SIGNALS.get(signum, signum)} received; stopping "
+                              "at the next step boundary and writing a checkpoint (send it "
+                              "again to stop at once)\n")
         except Exception:  # pragma: no cover - the stream may be gone
             pass
 
     # -- the run --------------------------------------------------------------------------------
     def run(self, resume: bool = False) -> dict:
         """Run; returns the summary (also written to summary.json). Raises
-        :class:`Interrupted` after writing a checkpoint when interrupted by SIGINT."""
+        :class:`Interrupted` after writing a checkpoint when stopped by SIGINT or SIGTERM, and
+        :class:`~granum.io.run_folder.OccupiedFolderError` (before anything runs) when the
+        folder holds an earlier run and neither ``resume`` nor ``overwrite`` was given."""
         sim = self.simulation
         started = wallclock.perf_counter()
+        if resume and self.overwrite:
+            raise ConfigurationError("overwrite", True, "False when resuming (resume continues "
+                                     "the earlier run, overwrite deletes it)")
+        if not resume:
+            if self.overwrite:
+                run_folder.remove_earlier_run(self.directory)
+            else:
+                run_folder.refuse_occupied(self.directory, self.case_path)
         directory = atomic.prepare_folder(self.directory)
         atomic.remove_stale_temporaries(directory)
         for sub in directory.iterdir():
@@ -217,10 +252,10 @@ class Runner:
         progress = Progress(self.stream, target, target * dt, self.progress_mode,
                             self.log_every)
         progress.update(sim)
-        handler_installed = False
+        previous = {}
         if threading.current_thread() is threading.main_thread():
-            previous = signal.signal(signal.SIGINT, self._on_sigint)
-            handler_installed = True
+            previous = {number: signal.signal(number, self._on_signal)
+                        for number in STOP_SIGNALS}
         interrupted = False
         try:
             while sim.step < target:
@@ -236,8 +271,8 @@ class Runner:
             if not interrupted:
                 write_due(force=True)
         finally:
-            if handler_installed:
-                signal.signal(signal.SIGINT, previous)
+            for number, handler in previous.items():
+                signal.signal(number, handler)
             progress.close()
         for w in writers:
             w.finish(sim)
@@ -247,9 +282,10 @@ class Runner:
         if interrupted:
             case = self.case_path or "CASE"
             raise Interrupted(
-                f"interrupted at step {sim.step} of {target} (t = {sim.time:.6g} s); checkpoint "
-                f"written to {directory / checkpoint.FILE_NAME}. Resume with:\n"
-                f"  granum run {case} --out {directory} --resume", sim.step)
+                f"interrupted at step {sim.step} of {target} (t = {sim.time:.6g} s) by "
+                f"{STOP_SIGNALS.get(self._signal, self._signal)}; checkpoint written to "
+                f"{directory / checkpoint.FILE_NAME}. Resume with:\n"
+                f"  granum run {case} --out {directory} --resume", sim.step, self._signal)
         return summary
 
     def summary(self, sim, writers, started, target, resumed_from, interrupted) -> dict:

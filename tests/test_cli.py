@@ -10,6 +10,7 @@ import time
 
 import h5py
 import numpy as np
+import pytest
 
 from tests.case_helpers import ROOT, granum, small_case, write_case
 
@@ -91,7 +92,11 @@ def _read_until(stream, marker: bytes, timeout: float) -> bytes:
     return seen
 
 
-def test_ctrl_c_writes_a_checkpoint_and_resume_repeats_the_uninterrupted_run(tmp_path):
+@pytest.mark.parametrize(("stop", "status"), [(signal.SIGINT, 130), (signal.SIGTERM, 143)],
+                         ids=["ctrl-c", "sigterm"])
+def test_ctrl_c_or_sigterm_writes_a_checkpoint_and_resume_repeats_the_uninterrupted_run(
+        tmp_path, stop, status):
+    """SIGTERM is how batch schedulers stop a job: it is treated as Ctrl-C is."""
     case = small_case(run={"steps": 30000},
                       outputs=[{"type": "series_csv", "every_steps": 100}])
     path = write_case(tmp_path / "case.yaml", case)
@@ -102,14 +107,15 @@ def test_ctrl_c_writes_a_checkpoint_and_resume_repeats_the_uninterrupted_run(tmp
     try:
         seen = _read_until(process.stderr, b"particle-steps/s", 120)
         assert b"particle-steps/s" in seen, seen
-        process.send_signal(signal.SIGINT)
+        process.send_signal(stop)
         rest, _ = process.communicate(timeout=120)[1], None
     finally:
         if process.poll() is None:
             process.kill()
     message = (seen + rest).decode()
-    assert process.returncode == 130, message
+    assert process.returncode == status, message
     assert "interrupted at step" in message and "--resume" in message
+    assert ("SIGTERM" in message) == (stop == signal.SIGTERM)
     assert f"granum run {path} --out {out} --resume" in message
     with h5py.File(out / "checkpoint.h5", "r") as handle:
         stopped = int(handle.attrs["step"])
@@ -126,3 +132,68 @@ def test_ctrl_c_writes_a_checkpoint_and_resume_repeats_the_uninterrupted_run(tmp
                      "engine/_nlist/2"):
             assert np.array_equal(a[name][()], b[name][()]), name
     assert (out / "series.csv").read_bytes() == (whole / "series.csv").read_bytes()
+
+
+def _run_folder(out):
+    return {str(p.relative_to(out)): p.read_bytes() for p in sorted(out.rglob("*"))
+            if p.is_file()}
+
+
+def test_an_earlier_run_is_kept_unless_resumed_or_overwritten(tmp_path):
+    """A run without --resume into the folder of an earlier run would replace its checkpoint
+    and leave its frames beside the new ones: it is refused (status 2), nothing is touched,
+    and the message says how to resume; --overwrite deletes granum's files of the earlier run
+    first, and only those."""
+    outputs = [{"type": "particles_vtk", "every_steps": 100},
+               {"type": "series_csv", "every_steps": 100},
+               {"type": "checkpoint", "every_steps": 100}]
+    long = write_case(tmp_path / "a.yaml", small_case(run={"steps": 300}, outputs=outputs))
+    short = write_case(tmp_path / "b.yaml", small_case(run={"steps": 100}, outputs=outputs,
+                                                       seed=4))
+    out = tmp_path / "out"
+    out.mkdir()
+    (out / "notes.txt").write_text("mine")
+    (out / "particles").mkdir()
+    (out / "particles" / "my_view.pvsm").write_text("mine too")
+    assert granum("run", long, "--out", out, "--progress", "none").returncode == 0
+    before = _run_folder(out)
+    assert "particles/particles_0000000300.vtu" in before
+    refused = granum("run", short, "--out", out, "--progress", "none")
+    assert refused.returncode == 2, refused.stderr
+    assert f"granum run {short} --out {out} --resume" in refused.stderr
+    assert "--overwrite" in refused.stderr and "checkpoint.h5" in refused.stderr
+    assert _run_folder(out) == before  # not a byte changed
+    both = granum("run", short, "--out", out, "--resume", "--overwrite")
+    assert both.returncode == 2 and "not allowed with argument" in both.stderr
+    replaced = granum("run", short, "--out", out, "--overwrite", "--progress", "none")
+    assert replaced.returncode == 0, replaced.stderr
+    after = _run_folder(out)
+    frames = sorted(name for name in after if name.endswith(".vtu"))
+    assert frames == ["particles/particles_0000000000.vtu", "particles/particles_0000000100.vtu"]
+    assert after["notes.txt"] == b"mine" and after["particles/my_view.pvsm"] == b"mine too"
+    assert json.loads(after["summary.json"])["case"] == str(short)
+    with h5py.File(out / "checkpoint.h5", "r") as handle:
+        assert int(handle.attrs["step"]) == 100
+    # a folder with nothing of granum's in it is not occupied
+    (tmp_path / "mine").mkdir()
+    (tmp_path / "mine" / "notes.txt").write_text("mine")
+    assert granum("run", short, "--out", tmp_path / "mine", "--progress", "none").returncode == 0
+
+
+def test_runner_refuses_an_occupied_folder_before_running(tmp_path):
+    import granum as gr
+    from granum.io.run_folder import OccupiedFolderError
+
+    case = small_case(run={"steps": 20}, outputs=[{"type": "checkpoint", "every_steps": 10}])
+    gr.Runner(gr.Simulation.from_case(case), tmp_path, progress=None).run()
+    sim = gr.Simulation.from_case(case)
+    with pytest.raises(OccupiedFolderError, match=r"--resume[\s\S]*overwrite=True") as caught:
+        gr.Runner(sim, tmp_path, progress=None).run()
+    assert sorted(p.name for p in caught.value.files) == ["checkpoint.h5", "summary.json"]
+    assert sim.step == 0  # refused before anything ran
+    summary = gr.Runner(sim, tmp_path, progress=None, overwrite=True).run()
+    assert summary["final"]["step"] == 20
+    from granum.errors import ConfigurationError
+
+    with pytest.raises(ConfigurationError, match="overwrite"):
+        gr.Runner(gr.Simulation.from_case(case), tmp_path, overwrite=True).run(resume=True)

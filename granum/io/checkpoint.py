@@ -19,6 +19,15 @@ Contents (``checkpoint.h5``):
   statistics (rebuild count: it decides when the next spatial sort happens), the thread count and
   time step, the granum/numpy/numba versions, the case's hash and the case itself (YAML).
 
+Integrity (format 3): every dataset carries the SHA-256 of its dtype, shape and bytes
+(attribute ``sha256``) and the root the SHA-256 of every attribute in the file
+(``attributes_sha256``); :func:`load` recomputes them and refuses a file whose content changed
+after it was written (a flipped bit, a bad copy), naming the dataset. A state with a non-finite
+number (NaN, inf) in any floating-point dataset is refused both when writing (the previous
+checkpoint stays) and when resuming, naming the dataset and the first bad index. Version-2 files
+(no checksums) are still read, with a :class:`CheckpointWarning`. Hashing runs at about
+0.7 GB/s here, a fraction of the time the file takes to write.
+
 Restoring (:func:`restore`) puts these arrays back without re-sorting or rebuilding anything
 (:meth:`granum.Simulation._restore`), so a resumed run at the same thread count repeats the
 numbers of an uninterrupted one to the last bit. Files are written atomically (temporary name,
@@ -27,7 +36,9 @@ fsync, rename): the previous checkpoint stays until the new one is complete.
 
 from __future__ import annotations
 
+import hashlib
 import json
+import warnings
 from pathlib import Path
 
 import numpy as np
@@ -37,12 +48,78 @@ from . import atomic
 from .base import Writer
 
 FORMAT = "granum-checkpoint"
-FORMAT_VERSION = 2  # 2: /machines (factories, outlets, wall motion and histories)
+FORMAT_VERSION = 3  # 2: /machines (factories, outlets, wall motion and histories); 3: checksums
+READABLE_VERSIONS = (2, 3)  # 2: read without an integrity check, with a warning
 FILE_NAME = "checkpoint.h5"
+CHECKSUM = "sha256"  # attribute of every dataset
+ATTRIBUTES_CHECKSUM = "attributes_sha256"  # root attribute: every attribute of the file
 
 
 class CheckpointError(GranumError, ValueError):
     """A checkpoint cannot be used: missing, corrupt, from another version or another case."""
+
+
+class CheckpointWarning(UserWarning):
+    """A checkpoint was read without an integrity check (format 2, written before checksums)."""
+
+
+def digest(values: np.ndarray) -> str:
+    """SHA-256 of an array's dtype, shape and bytes (C order)."""
+    values = np.ascontiguousarray(values)
+    hasher = hashlib.sha256(f"{values.dtype.str}{values.shape}".encode())
+    hasher.update(values.reshape(-1).view(np.uint8))
+    return hasher.hexdigest()
+
+
+def first_non_finite(values: np.ndarray):
+    """Index (a tuple) of the first NaN or infinity in a floating-point array, or None."""
+    values = np.asarray(values)
+    if values.dtype.kind not in "fc":
+        return None
+    bad = np.flatnonzero(~np.isfinite(values.reshape(-1)))
+    return None if bad.size == 0 else tuple(int(i) for i in np.unravel_index(bad[0],
+                                                                            values.shape))
+
+
+def _dataset(group, name, values) -> None:
+    """Write a dataset with its checksum, refusing non-finite numbers (a state that cannot be
+    resumed: the previous checkpoint is kept)."""
+    values = np.asarray(values)
+    bad = first_non_finite(values)
+    if bad is not None:
+        raise CheckpointError(
+            f"refusing to write a checkpoint of a non-finite state: {group.name.rstrip('/')}/"
+            f"{name} holds {values[bad]!r} at index {list(bad)}; the previous checkpoint is "
+            "kept (find where the value comes from: the time step, a wall motion, a callback)")
+    group.create_dataset(name, data=values).attrs[CHECKSUM] = digest(values)
+
+
+def _attribute_bytes(value) -> bytes:
+    if isinstance(value, bytes):
+        return value
+    if isinstance(value, str):
+        return value.encode("utf-8")
+    value = np.asarray(value)
+    return value.dtype.str.encode() + value.tobytes()
+
+
+def attributes_digest(handle) -> str:
+    """SHA-256 over every attribute of the file (names, types, values, in a fixed order), the
+    checksums excepted; computed from the values as h5py reads them, when writing and when
+    reading alike."""
+    import h5py
+
+    hasher = hashlib.sha256()
+    objects = [("/", handle)]
+    handle.visititems(lambda name, item: objects.append((name, item)))
+    for name, item in sorted(objects, key=lambda pair: pair[0]):
+        for key in sorted(item.attrs):
+            if key in (CHECKSUM, ATTRIBUTES_CHECKSUM):
+                continue
+            hasher.update(f"{name}:{key}:{isinstance(item, h5py.Group)}=".encode())
+            hasher.update(_attribute_bytes(item.attrs[key]))
+            hasher.update(b"\x00")
+    return hasher.hexdigest()
 
 
 def _versions() -> dict:
@@ -80,7 +157,7 @@ def save(simulation, path, case_hash: str = "", case_text: str = "") -> Path:
             attrs["stats"] = json.dumps(snapshot["stats"])
             particles = handle.create_group("particles")
             for name, values in snapshot["particles"].items():
-                particles.create_dataset(name, data=values)
+                _dataset(particles, name, values)
             engine = handle.create_group("engine")
             for name, value in snapshot["engine"].items():
                 if isinstance(value, (bool, int, float, np.integer, np.floating)):
@@ -89,10 +166,11 @@ def save(simulation, path, case_hash: str = "", case_text: str = "") -> Path:
                     group = engine.create_group(name)
                     group.attrs["items"] = len(value)
                     for index, item in enumerate(value):
-                        group.create_dataset(str(index), data=item)
+                        _dataset(group, str(index), item)
                 else:
-                    engine.create_dataset(name, data=value)
+                    _dataset(engine, name, value)
             _write_tree(handle.create_group("machines"), machines)
+            attrs[ATTRIBUTES_CHECKSUM] = attributes_digest(handle)
     return path
 
 
@@ -197,7 +275,7 @@ def _write_tree(group, tree: dict) -> None:
         if isinstance(value, dict):
             _write_tree(group.create_group(name), value)
         elif isinstance(value, np.ndarray):
-            group.create_dataset(name, data=value)
+            _dataset(group, name, value)
         else:
             group.attrs[name] = value
 
@@ -216,8 +294,9 @@ def load(path, case_hash: str | None = None) -> dict:
     """Read a checkpoint into a snapshot dict (see :meth:`granum.Simulation._snapshot`).
 
     Raises :class:`CheckpointError` when the file is missing, not a readable HDF5 file, not a
-    granum checkpoint, written by another granum version, or (``case_hash`` given) written for
-    another case.
+    granum checkpoint, written by another granum version, (``case_hash`` given) written for
+    another case, changed since it was written (a checksum differs: the message names the
+    dataset) or holding a non-finite number (named with its first bad index).
     """
     import h5py
 
@@ -237,7 +316,8 @@ def load(path, case_hash: str | None = None) -> dict:
                                   "(no format='granum-checkpoint' attribute)")
         version = str(attrs.get("granum_version", "?"))
         ours = _versions()["granum_version"]
-        if version != ours or int(attrs.get("format_version", -1)) != FORMAT_VERSION:
+        format_version = int(attrs.get("format_version", -1))
+        if version != ours or format_version not in READABLE_VERSIONS:
             raise CheckpointError(
                 f"{path} was written by granum {version} (checkpoint format "
                 f"{attrs.get('format_version')}); this is granum {ours} (format "
@@ -251,6 +331,11 @@ def load(path, case_hash: str | None = None) -> dict:
                 f"{case_hash[:12]}…): the physics, materials, walls or particles differ. Resume "
                 "with the case that wrote it (kept in the checkpoint's case_yaml attribute) or "
                 "start afresh in another --out folder")
+        if format_version < 3:
+            warnings.warn(f"{path} is a format-{format_version} checkpoint, written without "
+                          "checksums: its integrity cannot be checked", CheckpointWarning,
+                          stacklevel=2)
+        verify(handle, path, checksums=format_version >= 3)
         try:
             snapshot = {
                 "particles": {name: data[()] for name, data in handle["particles"].items()},
@@ -271,6 +356,44 @@ def load(path, case_hash: str | None = None) -> dict:
             raise CheckpointError(f"{path} is an incomplete or damaged granum checkpoint "
                                   f"({error}); delete it and start afresh") from None
     return snapshot
+
+
+def _datasets(handle) -> list:
+    import h5py
+
+    found = []
+    handle.visititems(lambda name, item: found.append((name, item))
+                      if isinstance(item, h5py.Dataset) else None)
+    return found
+
+
+def verify(handle, path, checksums: bool = True) -> None:
+    """Check an open checkpoint in one pass over its datasets: recompute every checksum
+    (``checksums``) and raise :class:`CheckpointError` naming the first dataset (or the
+    attributes) whose content changed since it was written, or the first floating-point
+    dataset holding NaN or infinity, with the index."""
+    damaged = ("is corrupt (changed after it was written: a flipped bit, a bad disk or copy); "
+               "resume from an intact copy or start afresh")
+    if checksums:
+        stored = handle.attrs.get(ATTRIBUTES_CHECKSUM)
+        if stored is None or str(stored) != attributes_digest(handle):
+            raise CheckpointError(f"{path} {damaged}: its attributes (time, step, case, ...) "
+                                  "do not match their checksum")
+    for name, item in _datasets(handle):
+        values = item[()]
+        if checksums:
+            expected = item.attrs.get(CHECKSUM)
+            if expected is None:
+                raise CheckpointError(f"{path} {damaged}: dataset /{name} has no checksum")
+            if str(expected) != digest(values):
+                raise CheckpointError(f"{path} {damaged}: dataset /{name} does not match its "
+                                      "checksum")
+        bad = first_non_finite(values)
+        if bad is not None:
+            raise CheckpointError(
+                f"{path} holds a non-finite state: dataset /{name} is {values[bad]!r} at index "
+                f"{list(bad)}; a run cannot resume from it — resume from an earlier copy or "
+                "start afresh")
 
 
 def _read_engine(group) -> dict:

@@ -155,7 +155,7 @@ def test_cli_resume_errors_are_plain(tmp_path):
     (out / "checkpoint.h5").write_bytes(b"garbage" * 100)
     corrupt = granum("run", case, "--out", out, "--resume")
     assert corrupt.returncode == 1 and "corrupt or truncated" in corrupt.stderr
-    assert granum("run", case, "--out", out).returncode == 0
+    assert granum("run", case, "--out", out, "--overwrite").returncode == 0
     other = write_case(tmp_path / "other.yaml", small_case(run={"steps": 10}, seed=99))
     refused = granum("run", other, "--out", out, "--resume")
     assert refused.returncode == 1 and "belongs to another case" in refused.stderr
@@ -284,3 +284,66 @@ def test_resumed_machine_repeats_the_uninterrupted_run_to_the_last_bit(tmp_path,
     _assert_same_machines(whole, resumed)
     if resumed._outlets:
         assert resumed._outlets[0].count > 0 and resumed._factories[0].inserted > 0
+
+
+# -- integrity: checksums, non-finite state, format 2 ------------------------------------------
+def _copy(written, tmp_path, name="checkpoint.h5"):
+    path = tmp_path / name
+    path.write_bytes(written[0].read_bytes())
+    return path
+
+
+def test_a_flipped_bit_in_a_dataset_is_refused_naming_it(tmp_path, written):
+    path = _copy(written, tmp_path)
+    with h5py.File(path, "r") as handle:
+        offset = handle["particles/position"].id.get_offset()  # contiguous: raw bytes there
+    data = bytearray(path.read_bytes())
+    data[offset + 8 * 7 + 3] ^= 0x10  # one bit of one coordinate: still a finite number
+    path.write_bytes(bytes(data))
+    with pytest.raises(CheckpointError, match=r"corrupt.*dataset /particles/position does "
+                                              r"not match its checksum"):
+        checkpoint.load(path)
+    case = write_case(tmp_path / "case.yaml", small_case(run={"steps": 40}))
+    resumed = granum("run", case, "--out", tmp_path, "--resume")
+    assert resumed.returncode == 1 and "/particles/position" in resumed.stderr
+
+
+def test_a_changed_attribute_is_refused(tmp_path, written):
+    path = _copy(written, tmp_path)
+    with h5py.File(path, "r+") as handle:
+        handle.attrs["step"] = 21
+    with pytest.raises(CheckpointError, match="attributes .* do not match their checksum"):
+        checkpoint.load(path)
+
+
+def test_a_non_finite_state_is_neither_written_nor_resumed(tmp_path, written):
+    sim = gr.Simulation.from_case(small_case())
+    sim.run(steps=20)
+    path = checkpoint.save(sim, tmp_path / "checkpoint.h5", "hash")
+    kept = path.read_bytes()
+    sim.walls[1].history.append(sim.time, [np.nan, 0, 0], [0, 0, 0], 0.0, [0, 0, 0])
+    with pytest.raises(CheckpointError, match=r"machines/walls/history/1/force holds "
+                                              r"np\.float64\(nan\) at index \[0, 0\]"):
+        checkpoint.save(sim, path, "hash")
+    assert path.read_bytes() == kept  # the previous checkpoint is intact
+    # a NaN that got in with a valid checksum (written by hand) is refused when resuming
+    with h5py.File(path, "r+") as handle:
+        velocity = handle["particles/velocity"][()]
+        velocity[5, 1] = np.inf
+        handle["particles/velocity"][...] = velocity
+        handle["particles/velocity"].attrs["sha256"] = checkpoint.digest(velocity)
+    with pytest.raises(CheckpointError, match=r"non-finite state: dataset "
+                                              r"/particles/velocity is .*inf.* at index \[5, 1\]"):
+        checkpoint.load(path)
+
+
+def test_a_format_2_checkpoint_is_read_with_a_warning(tmp_path, written):
+    path = _copy(written, tmp_path)
+    with h5py.File(path, "r+") as handle:
+        handle.attrs["format_version"] = 2
+        del handle.attrs["attributes_sha256"]
+        handle.visititems(lambda name, item: item.attrs.__delitem__("sha256")
+                          if isinstance(item, h5py.Dataset) else None)
+    with pytest.warns(checkpoint.CheckpointWarning, match="without checksums"):
+        snapshot = checkpoint.load(path, written[1])
+    assert snapshot["step"] == 20

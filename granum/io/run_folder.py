@@ -1,0 +1,91 @@
+"""What in an output folder belongs to a granum run, so that a new run never silently replaces
+an earlier one (its checkpoint above all) and ``--overwrite`` deletes only granum's own files.
+
+A run's files have fixed names: ``summary.json``, ``checkpoint.h5``, ``series.csv``, and for
+each frame writer ``<prefix>.pvd`` with its frames ``<prefix>/<prefix>_<10-digit step>.vtu``
+(:func:`granum.io.pvd.frame_name`). Anything else in the folder — a user's notes, a copy of the
+case, their own post-processing — is not granum's and is never counted nor removed.
+"""
+
+from __future__ import annotations
+
+import re
+from pathlib import Path
+
+from ..errors import GranumError
+
+SUMMARY = "summary.json"
+
+
+class OccupiedFolderError(GranumError):
+    """The output folder holds an earlier run's files and the run was told neither to resume
+    nor to overwrite them."""
+
+    def __init__(self, message: str, files: list[Path]):
+        super().__init__(message)
+        self.files = files
+
+
+def _names() -> tuple[list[str], list[str]]:
+    """(file names, frame prefixes) that granum's writers produce."""
+    from . import WRITERS
+    from .checkpoint import FILE_NAME
+    from .frames import FrameSeriesWriter
+
+    names = [SUMMARY, FILE_NAME]
+    prefixes = []
+    for writer in WRITERS.values():
+        if issubclass(writer, FrameSeriesWriter):
+            prefixes.append(writer.prefix)
+            names.append(f"{writer.prefix}.pvd")
+        elif getattr(writer, "file_name", None):
+            names.append(writer.file_name)
+    return names, prefixes
+
+
+def earlier_run_files(folder) -> list[Path]:
+    """The files a granum run wrote in ``folder`` (sorted; empty if none or no folder)."""
+    folder = Path(folder)
+    if not folder.is_dir():
+        return []
+    names, prefixes = _names()
+    found = [folder / name for name in names if (folder / name).is_file()]
+    for prefix in prefixes:
+        frame = re.compile(rf"{re.escape(prefix)}_\d{{10}}\.vtu")
+        frames = folder / prefix
+        if frames.is_dir():
+            found += [path for path in frames.iterdir()
+                      if path.is_file() and frame.fullmatch(path.name)]
+    return sorted(found)
+
+
+def remove_earlier_run(folder) -> list[Path]:
+    """Delete :func:`earlier_run_files` (and the frame folders they leave empty); returns the
+    files removed. Other files and folders are left alone."""
+    folder = Path(folder)
+    files = earlier_run_files(folder)
+    for path in files:
+        path.unlink(missing_ok=True)
+    _, prefixes = _names()
+    for prefix in prefixes:
+        frames = folder / prefix
+        if frames.is_dir() and not any(frames.iterdir()):
+            frames.rmdir()
+    return files
+
+
+def refuse_occupied(folder, case: str | None = None) -> None:
+    """Raise :class:`OccupiedFolderError` if ``folder`` holds an earlier run's files, saying
+    how to resume it, to overwrite it or to run elsewhere."""
+    files = earlier_run_files(folder)
+    if not files:
+        return
+    folder = Path(folder)
+    shown = ", ".join(str(path.relative_to(folder)) for path in files[:4])
+    more = f" and {len(files) - 4} more" if len(files) > 4 else ""
+    raise OccupiedFolderError(
+        f"{folder} holds the output of an earlier granum run ({shown}{more}); it is left "
+        f"untouched. To continue that run:\n  granum run {case or 'CASE'} --out {folder} "
+        "--resume\nto replace it, pass --overwrite (Python: Runner(..., overwrite=True)), "
+        "which deletes granum's own files there first and nothing else; or choose another "
+        "--out folder", files)
