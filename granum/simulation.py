@@ -724,6 +724,8 @@ class Simulation:
                 raise ConfigurationError("run.steps", steps, "a whole number ≥ 0")
             target = int(steps)
         numba.set_num_threads(self._threads)
+        if self.time != self._time_at(self.step):  # time set by hand: count steps from there
+            self._time_origin, self._step_origin = self.time, self.step
         started = wallclock.perf_counter()
         remaining = max(target, 0)
         while remaining > 0:

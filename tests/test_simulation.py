@@ -187,3 +187,30 @@ def test_preparing_again_mid_run_does_not_advance_contact_springs(glass, steel):
                                                          rel=1e-12, abs=1e-15)
     assert staged.particles.velocity[0] == pytest.approx(reference.particles.velocity[0],
                                                          rel=1e-9, abs=1e-12)
+
+
+def test_simulated_time_is_counted_in_whole_steps(glass):
+    """Time is origin + steps × dt, not a sum of chunk lengths: however the steps are cut into
+    runs, the same step has the same time to the last bit (resumed runs rely on it); a time set
+    by hand becomes the new origin, and a new dt counts from where it takes over."""
+    def build():
+        sim = gr.Simulation(domain=gr.Box((0, 0, 0), (0.02, 0.02, 0.02)), dt=1.1e-6, threads=1)
+        sim.add_particles([[0.01, 0.01, 0.01]], 1e-3, glass)
+        return sim
+
+    whole, pieces = build(), build()
+    whole.run(steps=1000)
+    rng = np.random.default_rng(0)
+    while pieces.step < 1000:  # irregular pieces (a running sum of them drifts by 2e-19 s)
+        pieces.run(steps=min(int(rng.integers(1, 60)), 1000 - pieces.step))
+    assert pieces.time == whole.time == 1000 * 1.1e-6  # exactly: the same expression
+    pieces.time = 5.0
+    pieces.run(steps=3)
+    assert pieces.time == 5.0 + 3 * 1.1e-6
+    rayleigh = gr.Simulation(domain=gr.Box((0, 0, 0), (0.02, 0.02, 0.02)), threads=1)
+    rayleigh.add_particles([[0.01, 0.01, 0.01]], 1e-3, glass)  # dt: a fraction of Rayleigh's
+    rayleigh.run(steps=5)
+    first = rayleigh.dt
+    rayleigh.add_particles([[0.003, 0.003, 0.003]], 0.5e-3, glass)  # smaller: a smaller dt
+    rayleigh.run(steps=4)
+    assert rayleigh.dt < first and rayleigh.time == 5 * first + 4 * rayleigh.dt
