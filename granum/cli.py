@@ -276,7 +276,8 @@ def main(argv: list[str] | None = None) -> int:
     except KeyboardInterrupt as error:
         sys.stderr.write("granum: stopped at once (second signal); the last checkpoint written "
                          "is intact\n")
-        return 128 + getattr(error, "signal_number", 2)
+        number = getattr(error, "signal_number", None)  # runner.StoppedAtOnce
+        return EXIT_INTERRUPTED if number is None else 128 + number
 
 
 if __name__ == "__main__":

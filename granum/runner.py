@@ -13,10 +13,12 @@ the next chunk boundary with a final checkpoint and :class:`Interrupted`, which 
 resume; a second signal stops at once (:class:`StoppedAtOnce`), the last checkpoint intact.
 
 Every event is placed on an absolute step number: writer ``k`` writes at multiples of its
-interval, the progress check (and the Ctrl-C check) falls at multiples of a chunk length that
-depends only on the particle count. The simulation is therefore advanced in the same pieces in
-an uninterrupted run and in a run resumed from any checkpoint, which (with the same thread count)
-makes the two repeat each other to the last bit — simulated time included.
+interval, the progress check (and the signal check) falls at multiples of a chunk length that
+depends only on the particle count. The results do not depend on these pieces anyway (simulated
+time counts whole steps, ``Simulation._time_at``; tests/io/test_checkpoint.py cuts machine runs
+into irregular pieces), so a run resumed from any checkpoint — where the particle count, and so
+the chunk, may differ — repeats an uninterrupted one to the last bit at the same thread count,
+simulated time included.
 """
 
 from __future__ import annotations

@@ -32,6 +32,9 @@ class FrameSeriesWriter(Writer):
         self.series = TimeSeries(self.directory / f"{self.prefix}.pvd")
         self.series.load(resume_step)
         if resume_step is not None:
+            # the index first, then the frames: a run killed in between (or before its first
+            # new frame) leaves an index that lists only frames that exist
+            self.series.save()
             remove_frames_after(self.directory / self.prefix, self.prefix, resume_step)
 
     def mesh(self, simulation):

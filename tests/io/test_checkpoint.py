@@ -220,6 +220,10 @@ MACHINES = {
         "length": 0.04, "segments": 32, "divisions": 3},
         "motion": {"motion": "rotation", "axis": [1, 0, 0], "rpm": 40,
                    "point": [0, 0, 0.0345]}}], half_width=0.005, bottom=0.0115),
+    "mesh-vibration, 2 threads": {**_bed([
+        {"type": "mesh", "mesh": PLATE, "material": "steel",
+         "motion": {"motion": "vibration", "direction": [0, 0, 1], "amplitude": 1e-4,
+                    "frequency": 50}}]), "threads": 2},  # per-thread buffers and chunks
     "mesh-table": _bed([{"type": "mesh", "mesh": PLATE, "material": "steel", "motion": {
         "motion": "table", "times": [0, 0.002, 0.005],
         "positions": [[0, 0, 0], [0, 0, 4e-5], [4e-5, 0, 0]],
@@ -261,7 +265,10 @@ def _assert_same_machines(a, b):
 
 
 @needs_mesh_kernel
-@pytest.mark.parametrize("name", list(MACHINES))
+@pytest.mark.parametrize("name", [
+    # two threads on the shared 2-core machine: 51 s (barriers), so not in the default run
+    pytest.param(name, marks=pytest.mark.slow) if "threads" in name else name
+    for name in MACHINES])
 def test_resumed_machine_repeats_the_uninterrupted_run_to_the_last_bit(tmp_path, name):
     """N steps at once vs N1 steps, checkpoint, restore into a fresh Simulation and N - N1
     more in irregular pieces: the same particles, times, wall loads, outlet and factory

@@ -110,7 +110,9 @@ def _kill_at_random(path, out, rng):
     time one frame takes."""
     resume = ["--resume"] if (out / "checkpoint.h5").exists() else []
     before = len(list((out / "particles").glob("*.vtu"))) if resume else 0
-    frames, pause = int(rng.integers(2, 7)), float(rng.uniform(0.0, 0.3))
+    # a resumed run first deletes the frames after its checkpoint (at most two): it reaches
+    # ``before + frames`` at most frames + 2 frames (200 steps each) later
+    frames, pause = int(rng.integers(1, 4)), float(rng.uniform(0.0, 0.3))
     process = subprocess.Popen([sys.executable, "-m", "granum.cli", "run", str(path), "--out",
                                 str(out), "--progress", "none", *resume], cwd=ROOT,
                                stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
@@ -200,4 +202,4 @@ def test_sigkill_of_a_machine_case_resumes_identical_to_the_uninterrupted_run(tm
 @pytest.mark.parametrize("seed", [1, 2, 3])
 def test_sigkill_of_a_machine_case_again_and_again(tmp_path, seed):
     """Killed three times, resumed each time: still the uninterrupted run."""
-    _kill_and_resume(tmp_path, seed=seed, kills=3, steps=4000, first_leg=777 * seed)
+    _kill_and_resume(tmp_path, seed=seed, kills=3, steps=4500, first_leg=300 * seed + 1)

@@ -124,3 +124,23 @@ def test_contact_frame_without_contacts_is_read_back(tmp_path, particles):
     assert mesh.cell_data["second"][0].tolist() == [-1]
     assert mesh.cell_data["normal_force"][0].tolist() == [0.0]
     assert mesh.cell_data["overlap"][0].tolist() == [0.0]
+
+
+def test_a_resumed_series_never_lists_a_frame_it_deleted(tmp_path):
+    """Resuming drops the frames written after the checkpoint; the .pvd is rewritten first, so
+    a run killed at any moment after (before its first new frame) leaves an index whose every
+    entry exists."""
+    from granum.io import ParticleVTK
+
+    sim = gr.Simulation.from_case(small_case())
+    writer = ParticleVTK(every_steps=10)
+    writer.start(sim, tmp_path)
+    for _ in range(4):
+        writer.write(sim)
+        sim.run(steps=10)
+    writer.start(sim, tmp_path, resume_step=10)  # a resumed run opens its writers
+    listed = [e.get("file") for e in ElementTree.parse(tmp_path / "particles.pvd").getroot()
+              .iter("DataSet")]
+    assert listed == ["particles/particles_0000000000.vtu", "particles/particles_0000000010.vtu"]
+    assert sorted(p.name for p in (tmp_path / "particles").iterdir()) == [
+        "particles_0000000000.vtu", "particles_0000000010.vtu"]
