@@ -197,3 +197,27 @@ def test_runner_refuses_an_occupied_folder_before_running(tmp_path):
 
     with pytest.raises(ConfigurationError, match="overwrite"):
         gr.Runner(gr.Simulation.from_case(case), tmp_path, overwrite=True).run(resume=True)
+
+
+def test_a_second_signal_stops_at_once_with_its_status(tmp_path, monkeypatch, capsys):
+    import io
+
+    import granum as gr
+    from granum import cli
+    from granum.runner import StoppedAtOnce
+
+    stream = io.StringIO()
+    runner = gr.Runner(gr.Simulation.from_case(small_case()), tmp_path, steps=1, progress=None,
+                       stream=stream)
+    runner._on_signal(signal.SIGTERM, None)  # the first: finish the chunk, checkpoint, resume
+    assert runner._interrupted and "SIGTERM received" in stream.getvalue()
+    with pytest.raises(StoppedAtOnce) as caught:
+        runner._on_signal(signal.SIGTERM, None)
+    assert caught.value.signal_number == signal.SIGTERM
+
+    def stopped(args):
+        raise caught.value
+
+    monkeypatch.setattr(cli, "cmd_run", stopped)
+    assert cli.main(["run", "case.yaml"]) == 143
+    assert "stopped at once" in capsys.readouterr().err

@@ -89,8 +89,8 @@ def _dataset(group, name, values) -> None:
     if bad is not None:
         raise CheckpointError(
             f"refusing to write a checkpoint of a non-finite state: {group.name.rstrip('/')}/"
-            f"{name} holds {values[bad]!r} at index {list(bad)}; the previous checkpoint is "
-            "kept (find where the value comes from: the time step, a wall motion, a callback)")
+            f"{name} holds {values[bad].item()!r} at index {list(bad)}; the previous checkpoint "
+            "is kept (find where the value comes from: the time step, a wall motion, a callback)")
     group.create_dataset(name, data=values).attrs[CHECKSUM] = digest(values)
 
 
@@ -391,8 +391,8 @@ def verify(handle, path, checksums: bool = True) -> None:
         bad = first_non_finite(values)
         if bad is not None:
             raise CheckpointError(
-                f"{path} holds a non-finite state: dataset /{name} is {values[bad]!r} at index "
-                f"{list(bad)}; a run cannot resume from it — resume from an earlier copy or "
+                f"{path} holds a non-finite state: dataset /{name} is {values[bad].item()!r} at "
+                f"index {list(bad)}; a run cannot resume from it — resume from an earlier copy or "
                 "start afresh")
 
 

@@ -330,7 +330,7 @@ def test_a_non_finite_state_is_neither_written_nor_resumed(tmp_path, written):
     kept = path.read_bytes()
     sim.walls[1].history.append(sim.time, [np.nan, 0, 0], [0, 0, 0], 0.0, [0, 0, 0])
     with pytest.raises(CheckpointError, match=r"machines/walls/history/1/force holds "
-                                              r"np\.float64\(nan\) at index \[0, 0\]"):
+                                              r"nan at index \[0, 0\]"):
         checkpoint.save(sim, path, "hash")
     assert path.read_bytes() == kept  # the previous checkpoint is intact
     # a NaN that got in with a valid checksum (written by hand) is refused when resuming
