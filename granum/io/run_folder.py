@@ -62,15 +62,21 @@ def earlier_run_files(folder) -> list[Path]:
 def remove_earlier_run(folder) -> list[Path]:
     """Delete :func:`earlier_run_files` (and the frame folders they leave empty); returns the
     files removed. Other files and folders are left alone."""
+    from .atomic import explain
+
     folder = Path(folder)
     files = earlier_run_files(folder)
-    for path in files:
-        path.unlink(missing_ok=True)
-    _, prefixes = _names()
-    for prefix in prefixes:
-        frames = folder / prefix
-        if frames.is_dir() and not any(frames.iterdir()):
-            frames.rmdir()
+    path = folder
+    try:
+        for path in files:
+            path.unlink(missing_ok=True)
+        _, prefixes = _names()
+        for prefix in prefixes:
+            path = folder / prefix
+            if path.is_dir() and not any(path.iterdir()):
+                path.rmdir()
+    except OSError as error:  # a read-only folder: say so (OutputError), not a traceback
+        raise explain(error, path) from error
     return files
 
 

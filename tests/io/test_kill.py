@@ -106,13 +106,13 @@ def machine_fault_case(steps: int) -> dict:
 
 def _kill_at_random(path, out, rng):
     """Start ``granum run`` (resuming if ``out`` has a checkpoint) and SIGKILL it at a seeded
-    random point: after a random number of new particle frames, plus a random fraction of the
-    time one frame takes."""
+    random point: after a random number (1-3) of new particle frames, plus a random pause of up
+    to 0.1 s (one frame takes about that long here)."""
     resume = ["--resume"] if (out / "checkpoint.h5").exists() else []
     before = len(list((out / "particles").glob("*.vtu"))) if resume else 0
     # a resumed run first deletes the frames after its checkpoint (at most two): it reaches
     # ``before + frames`` at most frames + 2 frames (200 steps each) later
-    frames, pause = int(rng.integers(1, 4)), float(rng.uniform(0.0, 0.3))
+    frames, pause = int(rng.integers(1, 4)), float(rng.uniform(0.0, 0.1))
     process = subprocess.Popen([sys.executable, "-m", "granum.cli", "run", str(path), "--out",
                                 str(out), "--progress", "none", *resume], cwd=ROOT,
                                stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
@@ -125,7 +125,7 @@ def _kill_at_random(path, out, rng):
                 break
             assert process.poll() is None, "the run ended before it could be killed"
             time.sleep(0.005)
-        time.sleep(pause * 0.3)
+        time.sleep(pause)
         process.send_signal(signal.SIGKILL)
         process.wait(timeout=30)
     finally:
@@ -190,6 +190,8 @@ def _kill_and_resume(tmp_path, seed, kills, steps, first_leg=None):
     _same_run(whole, out, first_leg)
     summary = json.loads((out / "summary.json").read_text())
     assert summary["final"]["step"] == steps
+    machines = checkpoint.load(out / "checkpoint.h5")["machines"]
+    assert machines["outlets"]["0"]["count"] > 0 and machines["factories"]["0"]["inserted"] > 300
 
 
 def test_sigkill_of_a_machine_case_resumes_identical_to_the_uninterrupted_run(tmp_path):
