@@ -87,10 +87,12 @@ def refuse_occupied(folder, case: str | None = None) -> None:
     if not files:
         return
     folder = Path(folder)
-    shown = ", ".join(str(path.relative_to(folder)) for path in files[:4])
-    more = f" and {len(files) - 4} more" if len(files) > 4 else ""
+    top = [path.name for path in files if path.parent == folder]
+    frames = len(files) - len(top)
+    shown = ", ".join(top) + (f"{', ' if top else ''}{frames} frame{'s' * (frames != 1)}"
+                              if frames else "")
     raise OccupiedFolderError(
-        f"{folder} holds the output of an earlier granum run ({shown}{more}); it is left "
+        f"{folder} holds the output of an earlier granum run ({shown}); it is left "
         f"untouched. To continue that run:\n  granum run {case or 'CASE'} --out {folder} "
         "--resume\nto replace it, pass --overwrite (Python: Runner(..., overwrite=True)), "
         "which deletes granum's own files there first and nothing else; or choose another "
