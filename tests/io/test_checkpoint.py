@@ -10,6 +10,7 @@ import granum as gr
 from granum.io import checkpoint
 from granum.io.checkpoint import CheckpointError
 from tests.case_helpers import granum, small_case, write_case
+from tests.mesh_kernel import needs_mesh_kernel
 
 
 def _datasets(path):
@@ -154,7 +155,202 @@ def test_cli_resume_errors_are_plain(tmp_path):
     (out / "checkpoint.h5").write_bytes(b"garbage" * 100)
     corrupt = granum("run", case, "--out", out, "--resume")
     assert corrupt.returncode == 1 and "corrupt or truncated" in corrupt.stderr
-    assert granum("run", case, "--out", out).returncode == 0
+    assert granum("run", case, "--out", out, "--overwrite").returncode == 0
     other = write_case(tmp_path / "other.yaml", small_case(run={"steps": 10}, seed=99))
     refused = granum("run", other, "--out", out, "--resume")
     assert refused.returncode == 1 and "belongs to another case" in refused.stderr
+
+
+# -- machines: every wall kind, motion, factory and outlet resumes to the last bit ---------------
+PLATE = {"part": "plate", "origin": [-0.02, -0.02, 0.01], "u": [0.04, 0, 0], "v": [0, 0.04, 0],
+         "divisions": [4, 4]}
+
+
+def _bed(walls, half_width=0.01, bottom=0.0098, velocity=(0.0, 0.0, -2.0)) -> dict:
+    """Some fifty glass beads thrown down (2 m/s) onto ``walls``: they touch them within a
+    few dozen steps, so the walls' poses and velocities enter the forces."""
+    case = {
+        "domain": {"lower": [-0.03, -0.03, 0.0], "upper": [0.03, 0.03, 0.06]},
+        "seed": 3, "threads": 1, "dt": 1e-5, "sort_every": 2,
+        "materials": [
+            {"name": "glass", "density": 2500, "youngs_modulus": 1e7, "poisson_ratio": 0.3},
+            {"name": "steel", "density": 7850, "youngs_modulus": 2e11, "poisson_ratio": 0.3}],
+        "walls": walls,
+        "particles": [{"type": "lattice", "lower": [-0.01, -half_width, bottom],
+                       "upper": [0.01, half_width, 0.03], "spacing": 0.0045, "jitter": 0.2,
+                       "radius": 2e-3, "material": "glass", "velocity": list(velocity)}],
+    }
+    return case
+
+
+def _machine(walls):
+    """The hopper case of tests/test_case_machines.py with other walls: a factory feeds it,
+    an outlet below the orifice deletes the beads that fall through."""
+    from tests.test_case_machines import machine_case
+
+    case = machine_case()
+    case["walls"] = walls
+    # and four beads resting on the hopper's floor, which drags them round
+    case["particles"].append({"type": "explicit", "material": "glass", "radius": 1.5e-3,
+                              "position": [[0.012, 0, 0.0214995], [-0.012, 0, 0.0214995],
+                                           [0, 0.012, 0.0214995], [0, -0.012, 0.0214995]]})
+    return case
+
+
+HOPPER = {"part": "flat_bottom_hopper", "diameter": 0.04, "height": 0.05,
+          "orifice_diameter": 0.016, "center": [0, 0, 0.02], "segments": 24}
+MACHINES = {
+    "plane-translation+cylinder-rotation": _bed([
+        {"type": "plane", "point": [0, 0, 0.01], "normal": [0, 0, 1], "material": "steel",
+         "motion": {"motion": "translation", "velocity": [0.01, 0.0, 0.002]}},
+        {"type": "cylinder", "base": [0, 0, 0], "axis": [0, 0, 1], "radius": 0.0129,
+         "length": 0.06, "material": "steel",
+         "motion": {"motion": "rotation", "axis": [0, 0, 1], "rpm": 60,
+                    "point": [0.0005, 0, 0]}}], velocity=(0.6, 0.6, -2.0)),
+    "static-mesh+plane-vibration": _bed([
+        {"type": "mesh", "mesh": PLATE, "material": "steel"},
+        {"type": "plane", "point": [0, 0.0077, 0], "normal": [0, -1, 0], "material": "steel",
+         "motion": {"motion": "vibration", "direction": [0, 1, 0], "amplitude": 1e-4,
+                    "frequency": 40}}], velocity=(0.6, 0.6, -2.0)),
+    "mesh-vibration": _bed([{"type": "mesh", "mesh": PLATE, "material": "steel",
+                             "motion": {"motion": "vibration", "direction": [0, 0.3, 1],
+                                        "amplitude": 1e-4, "frequency": 50, "phase": 0.3}}]),
+    "mesh-rotation (drum)": _bed([{"type": "mesh", "material": "steel", "mesh": {
+        "part": "drum", "center": [0, 0, 0.0345], "axis": [1, 0, 0], "radius": 0.0245,
+        "length": 0.04, "segments": 32, "divisions": 3},
+        "motion": {"motion": "rotation", "axis": [1, 0, 0], "rpm": 40,
+                   "point": [0, 0, 0.0345]}}], half_width=0.005, bottom=0.0115),
+    "mesh-vibration, 2 threads": {**_bed([
+        {"type": "mesh", "mesh": PLATE, "material": "steel",
+         "motion": {"motion": "vibration", "direction": [0, 0, 1], "amplitude": 1e-4,
+                    "frequency": 50}}]), "threads": 2},  # per-thread buffers and chunks
+    "mesh-table": _bed([{"type": "mesh", "mesh": PLATE, "material": "steel", "motion": {
+        "motion": "table", "times": [0, 0.002, 0.005],
+        "positions": [[0, 0, 0], [0, 0, 4e-5], [4e-5, 0, 0]],
+        "rotations": [[0, 0, 0], [0, 0.004, 0], [0.004, 0.004, 0]], "point": [0, 0, 0.01]}}]),
+    "factory+outlet+rotating-hopper": _machine([
+        {"type": "mesh", "mesh": HOPPER, "material": "steel",
+         "motion": {"motion": "rotation", "axis": [0, 0, 1], "rpm": 30}},
+        {"type": "plane", "point": [0, 0, 0], "normal": [0, 0, 1], "material": "steel"}]),
+}
+
+
+def _pieces(seed, total):
+    """Irregular run lengths summing to ``total`` (seeded): a resumed run is cut into other
+    chunks than an uninterrupted one (the runner's chunk follows the particle count)."""
+    rng = np.random.default_rng(seed)
+    out = []
+    while sum(out) < total:
+        out.append(min(int(rng.integers(1, 45)), total - sum(out)))
+    return out
+
+
+def _assert_same_machines(a, b):
+    assert np.array_equal(a.particles.ids, b.particles.ids)
+    for name, values in a.particles.arrays().items():
+        assert np.array_equal(values, b.particles.arrays()[name]), name
+    assert (a.step, a.time) == (b.step, b.time)  # time too: to the last bit
+    for x, y in zip(a._nlist, b._nlist, strict=True):
+        assert np.array_equal(x, y)
+    for fa, fb in zip(a._factories, b._factories, strict=True):
+        assert (fa.inserted, fa.inserted_mass) == (fb.inserted, fb.inserted_mass)
+    for oa, ob in zip(a._outlets, b._outlets, strict=True):
+        assert (oa.mass, oa.count) == (ob.mass, ob.count)
+        for key in ("time", "mass", "count"):
+            assert np.array_equal(oa.history[key], ob.history[key]), key
+    for wa, wb in zip(a.walls, b.walls, strict=True):
+        assert np.array_equal(wa.force, wb.force) and np.array_equal(wa.torque, wb.torque)
+        for key, values in wa.history.to_dict().items():
+            assert np.array_equal(values, wb.history.to_dict()[key]), key
+
+
+@needs_mesh_kernel
+@pytest.mark.parametrize("name", [
+    # two threads on the shared 2-core machine: 51 s (barriers), so not in the default run
+    pytest.param(name, marks=pytest.mark.slow) if "threads" in name else name
+    for name in MACHINES])
+def test_resumed_machine_repeats_the_uninterrupted_run_to_the_last_bit(tmp_path, name):
+    """N steps at once vs N1 steps, checkpoint, restore into a fresh Simulation and N - N1
+    more in irregular pieces: the same particles, times, wall loads, outlet and factory
+    counts, bit for bit (same thread count)."""
+    case, total, first = MACHINES[name], 420, 157
+    whole = gr.Simulation.from_case(case)
+    whole.run(steps=total)
+    part = gr.Simulation.from_case(case)
+    for steps in _pieces(1, first):
+        part.run(steps=steps)
+    path = checkpoint.save(part, tmp_path / "checkpoint.h5", "hash")
+    resumed = gr.Simulation.from_case(case)
+    checkpoint.restore(resumed, path, "hash")
+    loaded = set()  # the comparison means something only if moving walls carry load
+    resumed.add_callback(lambda s: loaded.update(
+        i for i, w in enumerate(s.walls) if w.motion is not None and np.any(w.force != 0)), 5)
+    for steps in _pieces(2, total - first):
+        resumed.run(steps=steps)
+    assert loaded == {i for i, w in enumerate(resumed.walls) if w.motion is not None}
+    _assert_same_machines(whole, resumed)
+    if resumed._outlets:
+        assert resumed._outlets[0].count > 0 and resumed._factories[0].inserted > 0
+
+
+# -- integrity: checksums, non-finite state, format 2 ------------------------------------------
+def _copy(written, tmp_path, name="checkpoint.h5"):
+    path = tmp_path / name
+    path.write_bytes(written[0].read_bytes())
+    return path
+
+
+def test_a_flipped_bit_in_a_dataset_is_refused_naming_it(tmp_path, written):
+    path = _copy(written, tmp_path)
+    with h5py.File(path, "r") as handle:
+        offset = handle["particles/position"].id.get_offset()  # contiguous: raw bytes there
+    data = bytearray(path.read_bytes())
+    data[offset + 8 * 7 + 3] ^= 0x10  # one bit of one coordinate: still a finite number
+    path.write_bytes(bytes(data))
+    with pytest.raises(CheckpointError, match=r"corrupt.*dataset /particles/position does "
+                                              r"not match its checksum"):
+        checkpoint.load(path)
+    case = write_case(tmp_path / "case.yaml", small_case(run={"steps": 40}))
+    resumed = granum("run", case, "--out", tmp_path, "--resume")
+    assert resumed.returncode == 1 and "/particles/position" in resumed.stderr
+
+
+def test_a_changed_attribute_is_refused(tmp_path, written):
+    path = _copy(written, tmp_path)
+    with h5py.File(path, "r+") as handle:
+        handle.attrs["step"] = 21
+    with pytest.raises(CheckpointError, match="attributes .* do not match their checksum"):
+        checkpoint.load(path)
+
+
+def test_a_non_finite_state_is_neither_written_nor_resumed(tmp_path, written):
+    sim = gr.Simulation.from_case(small_case())
+    sim.run(steps=20)
+    path = checkpoint.save(sim, tmp_path / "checkpoint.h5", "hash")
+    kept = path.read_bytes()
+    sim.walls[1].history.append(sim.time, [np.nan, 0, 0], [0, 0, 0], 0.0, [0, 0, 0])
+    with pytest.raises(CheckpointError, match=r"machines/walls/history/1/force holds "
+                                              r"nan at index \[0, 0\]"):
+        checkpoint.save(sim, path, "hash")
+    assert path.read_bytes() == kept  # the previous checkpoint is intact
+    # a NaN that got in with a valid checksum (written by hand) is refused when resuming
+    with h5py.File(path, "r+") as handle:
+        velocity = handle["particles/velocity"][()]
+        velocity[5, 1] = np.inf
+        handle["particles/velocity"][...] = velocity
+        handle["particles/velocity"].attrs["sha256"] = checkpoint.digest(velocity)
+    with pytest.raises(CheckpointError, match=r"non-finite state: dataset "
+                                              r"/particles/velocity is .*inf.* at index \[5, 1\]"):
+        checkpoint.load(path)
+
+
+def test_a_format_2_checkpoint_is_read_with_a_warning(tmp_path, written):
+    path = _copy(written, tmp_path)
+    with h5py.File(path, "r+") as handle:
+        handle.attrs["format_version"] = 2
+        del handle.attrs["attributes_sha256"]
+        handle.visititems(lambda name, item: item.attrs.__delitem__("sha256")
+                          if isinstance(item, h5py.Dataset) else None)
+    with pytest.warns(checkpoint.CheckpointWarning, match="without checksums"):
+        snapshot = checkpoint.load(path, written[1])
+    assert snapshot["step"] == 20
