@@ -154,10 +154,11 @@ class MaterialSpec(_Spec):
     """A solid material (``granum.Material``), referred to by its name elsewhere."""
 
     name: str = _field("unique name, used by walls, particles and interactions", min_length=1)
-    density: float = _field("density (kg/m³)", gt=0.0)
-    youngs_modulus: float = _field("Young's modulus (Pa); .inf for a rigid wall material",
-                                   gt=0.0)
-    poisson_ratio: float = _field("Poisson ratio (dimensionless)", gt=-1.0, lt=0.5)
+    density: float = _field("density (kg/m³)", gt=0.0, allow_inf_nan=False)
+    youngs_modulus: float = _field("Young's modulus (Pa); .inf for a rigid wall material "
+                                   "(particle materials need a finite one)", gt=0.0)
+    poisson_ratio: float = _field("Poisson ratio (dimensionless)", gt=-1.0, lt=0.5,
+                                  allow_inf_nan=False)
 
 
 class DefaultInteractionSpec(_Spec):
@@ -266,7 +267,8 @@ _ARGUMENTS: dict[str, dict[str, tuple]] = {
                 "total_mass": (Positive | None, "stop after this mass (kg); null: no limit"),
                 "on_shortfall": (Literal["raise", "warn"], "when a batch does not fit: raise, "
                                                            "or warn and carry the rest over"),
-                "seed": (int | None, "seed of this factory; null: derived from the case seed"),
+                "seed": (Annotated[int, Field(ge=0)] | None, "seed of this factory (≥ 0); null: "
+                                                              "derived from the case seed"),
                 "max_attempts": (Whole, "random placement tries per particle")},
     "mesh wall": {"center": (Vector3 | None, "reference point (m): torque about it; null: the "
                                              "surface's area centroid"),
@@ -622,7 +624,7 @@ _SIMULATION_FIELDS: dict[str, tuple] = {
                 "(granum.ContactModel)", {}),
     "skin": (float | None, "Verlet skin (m); null: 0.2 × the smallest particle radius",
              {"gt": 0.0, "allow_inf_nan": False}),
-    "seed": (int, "seed of every random choice (fills without their own seed)", {}),
+    "seed": (int, "seed of every random choice (fills without their own seed)", {"ge": 0}),
     "threads": (int | None, "Numba threads (null: all); the same case, seed and thread count "
                 "give the same numbers", {"ge": 1}),
     "time_step_fraction": (float, "dt as a fraction of the Rayleigh time step when dt is null",
@@ -676,7 +678,7 @@ class _Schema:
             radius=(radius, _field("radius (m) or size distribution of radii")),
             material=(str, _field("name of the particles' material")),
             seed=(int | None, _field("seed of this fill; null: derived from the case seed",
-                                     None)),
+                                     None, ge=0)),
             velocity=(Vector3 | None, _field("initial velocity of every sphere (m/s)", None)))
         self.lattice = create_model(
             "LatticeFillSpec", __config__=STRICT,
@@ -694,7 +696,7 @@ class _Schema:
             count=(int | None, _field("number of spheres (null: every lattice site)", None,
                                       ge=0)),
             seed=(int | None, _field("seed of this fill; null: derived from the case seed",
-                                     None)),
+                                     None, ge=0)),
             velocity=(Vector3 | None, _field("initial velocity of every sphere (m/s)", None)))
         positive = Annotated[float, Field(gt=0.0, allow_inf_nan=False)]
         self.explicit = create_model(
@@ -1039,7 +1041,62 @@ def load_case(source) -> tuple[dict, str | None]:
     if not isinstance(data, dict):
         raise CaseError([Issue("", "a case file is a mapping of keys (domain, materials, ...), "
                                    f"not {type(data).__name__}")], str(path))
+    repeated = _repeated_keys(yaml.compose(text, Loader=yaml.SafeLoader))
+    if repeated:
+        raise CaseError(repeated, str(path))
     return data, str(path)
+
+
+def _repeated_keys(node, path: str = "", seen=None) -> list[Issue]:
+    """Keys given twice in one mapping of a composed YAML document (PyYAML would silently keep
+    the last one), each with the lines of both."""
+    seen = set() if seen is None else seen
+    if id(node) in seen:  # an alias of a node already walked
+        return []
+    seen.add(id(node))
+    out: list[Issue] = []
+    if isinstance(node, yaml.MappingNode):
+        lines: dict = {}
+        for key_node, value_node in node.value:
+            if key_node.tag == "tag:yaml.org,2002:merge":
+                continue
+            key = key_node.value if isinstance(key_node, yaml.ScalarNode) else None
+            where = f"{path}.{key}" if path else str(key)
+            if key is not None and key in lines:
+                out.append(Issue(where, f"the key {key!r} is given twice, at lines {lines[key]} "
+                                        f"and {key_node.start_mark.line + 1}: give it once "
+                                        "(YAML would keep the last silently)"))
+            elif key is not None:
+                lines[key] = key_node.start_mark.line + 1
+            out += _repeated_keys(value_node, where, seen)
+    elif isinstance(node, yaml.SequenceNode):
+        for index, item in enumerate(node.value):
+            out += _repeated_keys(item, f"{path}[{index}]", seen)
+    return out
+
+
+def _truth_values_as_numbers(raw, parsed, path: str = "") -> list[Issue]:
+    """Places where the case gives true/false and the schema read a number (pydantic reads
+    ``density: true`` as 1.0): walks the case and its parsed spec side by side."""
+    if isinstance(raw, bool):
+        if isinstance(parsed, (int, float)) and not isinstance(parsed, bool):
+            return [Issue(path, f"{str(raw).lower()} is not allowed: a number, not a truth value "
+                                f"(it would be read as {int(raw)})")]
+        return []
+    out: list[Issue] = []
+    if isinstance(raw, dict):
+        for key, value in raw.items():
+            if isinstance(parsed, BaseModel) and key in type(parsed).model_fields:
+                inner = getattr(parsed, key)
+            elif isinstance(parsed, dict) and key in parsed:
+                inner = parsed[key]
+            else:
+                continue
+            out += _truth_values_as_numbers(value, inner, f"{path}.{key}" if path else str(key))
+    elif isinstance(raw, list) and isinstance(parsed, (list, tuple)) and len(raw) == len(parsed):
+        for index, (value, inner) in enumerate(zip(raw, parsed, strict=True)):
+            out += _truth_values_as_numbers(value, inner, f"{path}[{index}]")
+    return out
 
 
 def _vector_issue(path, vector, what="a non-zero vector"):
@@ -1326,6 +1383,8 @@ def _cross_check(spec, issues: list[Issue], folder: Path) -> None:
             issues.append(Issue(f"{path}.radius", f"largest radius {bounds[1]:.4g} m is not "
                                                   "allowed: a particle must fit in the region "
                                                   f"(smallest extent {size:.4g} m)"))
+    issues.extend(_rigid_particle_issues(spec))
+    issues.extend(_memory_issues(spec))
     for index, entry in enumerate(spec.outlets):
         path = f"outlets[{index}]"
         if _region_checked(f"{path}.region", entry.region, issues) is not None:
@@ -1368,6 +1427,79 @@ def _cross_check(spec, issues: list[Issue], folder: Path) -> None:
         seen_types.setdefault(output.type, index)
 
 
+def _rigid_particle_issues(spec) -> list[Issue]:
+    """A rigid material (youngs_modulus: .inf) used by particles or a factory: its Rayleigh time
+    step is 0 (dt would be 0, time would not advance); only walls may be rigid."""
+    out = []
+    users = [(f"particles[{i}]", p.material) for i, p in enumerate(spec.particles)]
+    users += [(f"factories[{i}]", f.material) for i, f in enumerate(spec.factories)]
+    for index, material in enumerate(spec.materials):
+        if material.youngs_modulus == math.inf:
+            used = [where for where, name in users if name == material.name]
+            if used:
+                out.append(Issue(f"materials[{index}].youngs_modulus",
+                                 ".inf is not allowed: a finite number > 0 (Pa) for a material "
+                                 f"of particles ({', '.join(used[:3])}); only wall materials "
+                                 "may be rigid"))
+    return out
+
+
+def _entry_count(entry) -> tuple[int, str, Any]:
+    """Spheres a particles entry makes, counted without making them, and the key (and value)
+    that sets the count."""
+    from .insertion.fill import lattice_sites
+
+    if entry.type == "random":
+        return entry.count, "count", entry.count
+    if entry.type == "lattice":
+        sites = int(np.prod([max(int(s), 0) for s in lattice_sites(entry.lower, entry.upper,
+                                                                     entry.spacing)]))
+        if entry.count is not None:
+            return min(sites, entry.count), "count", entry.count
+        return sites, "spacing", entry.spacing
+    return len(entry.position), "position", f"{len(entry.position)} positions"
+
+
+def case_particle_count(spec) -> int:
+    """Spheres the particles entries of a validated case make (factories not counted)."""
+    return sum(_entry_count(entry)[0] for entry in spec.particles)
+
+
+def case_memory_estimate(spec) -> dict:
+    """:func:`granum.memory.run_bytes` for a validated case, before anything is built: its
+    particles entries, its thread count (all Numba threads when null), its walls and the
+    history slots of its contact model."""
+    import numba
+
+    from .memory import run_bytes
+
+    threads = spec.threads or numba.config.NUMBA_NUM_THREADS
+    try:
+        slots = (_contact_from(spec.contact) or _contact_model_class()()).history_size()
+    except GranumError:  # reported by the law checks
+        slots = 1
+    walls = sum(6 if w.type == "box" else 1 for w in spec.walls)
+    return run_bytes(case_particle_count(spec), threads, slots, walls)
+
+
+def _memory_issues(spec) -> list[Issue]:
+    """Particles entries whose run would not fit in the memory available now, at the entry
+    that asks for the most (a fill of 10⁹ spheres, a lattice over a 100 m cube)."""
+    from .memory import available_bytes, refusal
+
+    if not spec.particles:
+        return []
+    estimate = case_memory_estimate(spec)
+    limit = available_bytes()
+    if limit is None or estimate["total"] <= limit:
+        return []
+    counts = [_entry_count(entry) for entry in spec.particles]
+    index = max(range(len(counts)), key=lambda i: counts[i][0])
+    _, key, value = counts[index]
+    return [Issue(f"particles[{index}].{key}", f"{_show(value)} is not allowed: "
+                  + refusal(case_particle_count(spec), estimate, limit))]
+
+
 def validate_case(source):
     """Validate a case (path or mapping) without building anything; returns the parsed spec.
     Raises :class:`CaseError` listing every problem with its key path. Mesh files of a mapping
@@ -1388,7 +1520,9 @@ def _validate(data, origin):
         issues = [_issue_from(e, data, root) for e in error.errors()]
         unique = list(dict.fromkeys(issues))
         raise CaseError(unique, origin) from None
-    issues: list[Issue] = []
+    issues: list[Issue] = _truth_values_as_numbers(data, spec)
+    if issues:
+        raise CaseError(issues, origin)
     _cross_check(spec, issues, _folder(origin))
     if issues:
         raise CaseError(issues, origin)
@@ -1434,6 +1568,21 @@ def _walls_from(spec, material, folder: Path) -> list:
         wall.velocity = np.asarray(spec.velocity, dtype=np.float64)
         wall.angular_velocity = np.asarray(spec.angular_velocity, dtype=np.float64)
     return made
+
+
+def _absolute_mesh_files(data: dict, folder: Path) -> dict:
+    """``data`` with each wall's relative ``mesh.file`` resolved against ``folder`` (the case
+    file's); the rest shared, not copied."""
+    walls = data.get("walls")
+    if not isinstance(walls, list):
+        return data
+    out = []
+    for wall in walls:
+        mesh = wall.get("mesh") if isinstance(wall, dict) else None
+        if isinstance(mesh, dict) and isinstance(mesh.get("file"), str):
+            wall = {**wall, "mesh": {**mesh, "file": str(_mesh_path(mesh["file"], folder))}}
+        out.append(wall)
+    return {**data, "walls": out}
 
 
 def build_simulation(source, threads: int | None = None):
@@ -1518,7 +1667,9 @@ def build_simulation(source, threads: int | None = None):
             "until": spec.run.until}
     simulation.run_length = run
     simulation.case_origin = origin
-    simulation.case = data
+    # mesh files by absolute path: the mapping (hashed by granum run and info, written into
+    # checkpoints) then reads the same files from any working directory
+    simulation.case = _absolute_mesh_files(data, folder)
     if len(simulation.particles):
         at("dt", lambda: simulation.dt)
     return simulation

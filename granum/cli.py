@@ -7,8 +7,9 @@
     granum check CASE
 
 Exit status: 0 done; 1 a run failed (output not writable, disk full, bad checkpoint, unstable
-state); 2 the case is invalid or the command line is wrong; 130 interrupted (a checkpoint was
-written; the message says how to resume).
+state); 2 the case is invalid or the command line is wrong (``check`` also for what ``run`` would
+refuse before its first step); 130 interrupted (a checkpoint was written; the message says how to
+resume).
 """
 
 from __future__ import annotations
@@ -58,12 +59,31 @@ def default_out(case: str) -> Path:
     return Path("out") / Path(case).stem
 
 
-def cmd_check(args) -> int:
-    from .case import validate_case
+def check_case(case):
+    """What ``granum check`` checks, raising what ``granum run`` would raise before its first
+    step: the schema, then building the case (meshes, fills), then every check of
+    ``Simulation.validate`` over the case's run length, without compiling the stepping
+    kernel. Returns the validated spec."""
+    from .case import build_simulation, validate_case
 
-    spec = validate_case(args.case)
-    particles = sum(getattr(p, "count", None) or len(getattr(p, "position", [])) or 0
-                    for p in spec.particles)
+    spec = validate_case(case)
+    simulation = build_simulation(case)
+    simulation.validate(**(simulation.run_length or {}))
+    return spec
+
+
+def cmd_check(args) -> int:
+    from .case import CaseError, case_particle_count
+    from .errors import GranumError
+
+    try:
+        spec = check_case(args.case)
+    except CaseError:
+        raise
+    except GranumError as error:  # the case parses but run would refuse it: invalid too
+        _error(str(error))
+        return EXIT_INVALID
+    particles = case_particle_count(spec)
     print(f"{args.case}: valid ({len(spec.materials)} materials, {len(spec.walls)} wall "
           f"entries, {len(spec.particles)} particle entries"
           + (f", ≥ {particles} particles" if particles else "") + ")")
@@ -102,21 +122,15 @@ def _bytes(count: float) -> str:
 
 
 def memory_estimate(sim, threads: int, neighbors_per_particle: float = 7.0) -> dict:
-    """Bytes the run will hold, estimated for a dense bed (about 7 neighbours per particle in
-    the half list; each wall near a third of the particles)."""
-    n = len(sim.particles)
+    """Bytes the run will hold (:func:`granum.memory.run_bytes`: a dense bed, about 7
+    neighbours per particle in the half list; each wall near a third of the particles)."""
+    from .memory import run_bytes
+
     slots = max(1, sum(len(part.history) for part in sim.contact.parts()))
     for interaction in sim._interactions.values():
         if interaction.contact is not None:
             slots = max(slots, interaction.contact.history_size())
-    particles = n * (5 * 3 + 5 + 2) * 8 + n * 3 * 8  # state + position at build
-    buffers = 2 * threads * n * 3 * 8
-    pairs = n * neighbors_per_particle
-    neighbor_list = (n + 1) * 8 + pairs * (8 + slots * 8 + 1)
-    walls = n * max(len(sim.walls), 0) / 3.0 * (8 + slots * 8)
-    total = particles + buffers + neighbor_list + walls
-    return {"particles": particles, "thread_buffers": buffers, "neighbor_list": neighbor_list,
-            "wall_contacts": walls, "total": total}
+    return run_bytes(len(sim.particles), threads, slots, len(sim.walls), neighbors_per_particle)
 
 
 def output_estimate(sim, steps: int, dt: float) -> list[tuple[str, int, float]]:
@@ -149,10 +163,18 @@ def output_estimate(sim, steps: int, dt: float) -> list[tuple[str, int, float]]:
 def cmd_info(args) -> int:
     import numba
 
-    from .case import case_hash, validate_case
+    from .case import case_hash, case_memory_estimate, case_particle_count, validate_case
+    from .memory import available_bytes
     from .simulation import Simulation
 
-    validate_case(args.case)
+    spec = validate_case(args.case)  # refuses a case whose run would not fit in memory
+    if args.threads is not None:
+        spec = spec.model_copy(update={"threads": args.threads})
+    early = case_memory_estimate(spec)
+    available = available_bytes()
+    print(f"estimate before building: {case_particle_count(spec)} particles from the particles "
+          f"entries, memory about {_bytes(early['total'])}"
+          + (f" of {_bytes(available)} available" if available is not None else ""))
     sim = Simulation.from_case(args.case) if args.threads is None else _from_case(
         args.case, args.threads)
     threads = sim.threads or numba.get_num_threads()

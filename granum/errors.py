@@ -56,8 +56,20 @@ class SimulationError(GranumError, RuntimeError):
     """The run became invalid (NaN in the state, ...); the message names step and particle."""
 
 
+def is_boolean(value) -> bool:
+    """Whether ``value`` is a truth value (``True``, ``numpy.bool_`` or a boolean array): Python
+    reads ``True`` as 1, so without this check ``density=True`` would become 1 kg/m³."""
+    import numpy as np
+
+    return isinstance(value, (bool, np.bool_)) or (isinstance(value, np.ndarray)
+                                                  and value.dtype == np.bool_)
+
+
 def require_positive(key: str, value: float, unit: str = "") -> float:
     """Return ``value`` as float, or raise ConfigurationError unless it is finite and > 0."""
+    if is_boolean(value):
+        raise ConfigurationError(key, value, f"a number > 0{' in ' + unit if unit else ''}, "
+                                             "not a truth value")
     try:
         number = float(value)
     except (TypeError, ValueError):
@@ -74,6 +86,8 @@ def require_range(key: str, value: float, low: float, high: float, *, low_open: 
     left = "(" if low_open else "["
     right = ")" if high_open else "]"
     allowed = f"a number in {left}{low}, {high}{right}{' ' + unit if unit else ''}"
+    if is_boolean(value):
+        raise ConfigurationError(key, value, allowed + ", not a truth value")
     try:
         number = float(value)
     except (TypeError, ValueError):

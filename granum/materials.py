@@ -21,7 +21,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 
-from .errors import ConfigurationError, require_positive, require_range
+from .errors import ConfigurationError, is_boolean, require_positive, require_range
 
 
 @dataclass(frozen=True)
@@ -47,8 +47,8 @@ class Material:
         key = f"material[{self.name}]"
         object.__setattr__(self, "density", require_positive(f"{key}.density", self.density,
                                                              "kg/m³"))
-        modulus = float(self.youngs_modulus)
-        if modulus != math.inf:
+        modulus = self.youngs_modulus
+        if not (isinstance(modulus, float) and modulus == math.inf):  # rigid: a wall material
             modulus = require_positive(f"{key}.youngs_modulus", modulus, "Pa")
         object.__setattr__(self, "youngs_modulus", modulus)
         object.__setattr__(self, "poisson_ratio", require_range(
@@ -108,15 +108,25 @@ class Interaction:
     def __post_init__(self):
         object.__setattr__(self, "restitution", require_range(
             "interaction.restitution", self.restitution, 0.0, 1.0, low_open=True))
-        friction = float(self.friction)
+        friction = _number("interaction.friction", self.friction)
         if not friction >= 0.0 or friction == math.inf:
             raise ConfigurationError("interaction.friction", self.friction, "a number ≥ 0")
         object.__setattr__(self, "friction", friction)
-        rolling = float(self.rolling_friction)
+        rolling = _number("interaction.rolling_friction", self.rolling_friction)
         if not rolling >= 0.0 or rolling == math.inf:
             raise ConfigurationError("interaction.rolling_friction", self.rolling_friction,
                                      "a number ≥ 0")
         object.__setattr__(self, "rolling_friction", rolling)
+
+
+def _number(key: str, value) -> float:
+    """``value`` as a float; a truth value or a word is refused naming ``key``."""
+    try:
+        if is_boolean(value):
+            raise TypeError
+        return float(value)
+    except (TypeError, ValueError):
+        raise ConfigurationError(key, value, "a number ≥ 0") from None
 
 
 @dataclass(frozen=True)

@@ -26,6 +26,7 @@ from .errors import (
     SimulationError,
     TimeStepError,
     UnknownNameError,
+    is_boolean,
     require_positive,
 )
 from .insertion import lattice_fill, random_fill
@@ -41,12 +42,29 @@ from .walls import Wall
 from .walls.tables import WallTables
 
 SMALL_RUN_PARTICLES = 2000
+#: steps of wall motion checked against the step limit when a run is prepared (``validate``
+#: and ``run`` check the whole run length they are given; ``plan_chunk`` guards every step)
+WALL_SPEED_CHECK_STEPS = 1000
 
 INTEGRATORS = {
     "velocity_verlet": codes.VELOCITY_VERLET,
     "forward_euler": codes.FORWARD_EULER,
     "leapfrog": codes.LEAPFROG,
 }
+
+
+def _numbers(key: str, values, shape: str) -> np.ndarray:
+    """``values`` as a float64 array; truth values, words and ragged lists are refused naming
+    ``key`` and the expected ``shape``."""
+    try:
+        array = np.asarray(values)
+    except ValueError:  # a ragged list
+        raise ConfigurationError(key, "a ragged list", f"numbers of shape {shape}") from None
+    if array.dtype.kind not in "iuf":  # b: truth values, which Python would read as 0 and 1
+        raise ConfigurationError(key, np.asarray(values, dtype=object).tolist()
+                                 if array.size <= 6 else f"an array of {array.dtype}",
+                                 f"numbers of shape {shape}")
+    return array.astype(np.float64)
 
 
 @dataclass
@@ -100,8 +118,11 @@ class Simulation:
         if not isinstance(self.contact, ContactModel):
             raise ConfigurationError("contact", contact, "a granum.ContactModel")
         self.skin = None if skin is None else require_positive("skin", skin, "m")
+        if is_boolean(seed) or not isinstance(seed, (int, np.integer)) or seed < 0:
+            # numpy's generators take seeds ≥ 0 only
+            raise ConfigurationError("seed", seed, "a whole number ≥ 0")
         self.seed = int(seed)
-        if threads is not None and (int(threads) != threads or not
+        if threads is not None and (is_boolean(threads) or int(threads) != threads or not
                                     1 <= threads <= numba.config.NUMBA_NUM_THREADS):
             raise ConfigurationError("threads", threads,
                                      f"a whole number in [1, {numba.config.NUMBA_NUM_THREADS}]")
@@ -113,7 +134,15 @@ class Simulation:
         self.expected_impact_speed = (None if expected_impact_speed is None else
                                       require_positive("expected_impact_speed",
                                                        expected_impact_speed, "m/s"))
+        if is_boolean(overlap_tolerance) or not isinstance(
+                overlap_tolerance, (int, float, np.integer, np.floating)) or not (
+                0.0 <= overlap_tolerance < math.inf):
+            raise ConfigurationError("overlap_tolerance", overlap_tolerance,
+                                     "a finite number ≥ 0 (a fraction of the smaller radius)")
         self.overlap_tolerance = float(overlap_tolerance)
+        if is_boolean(sort_every) or not isinstance(sort_every, (int, np.integer)) or \
+                sort_every < 0:
+            raise ConfigurationError("sort_every", sort_every, "a whole number ≥ 0 (rebuilds)")
         self.sort_every = int(sort_every)
 
         self.materials: list[Material] = []
@@ -135,6 +164,7 @@ class Simulation:
         self._factories, self._outlets, self._operations = [], [], []
         self._wall_record_every = None
         self.max_wall_step_fraction = 0.05
+        self._speed_checked_to = 0
 
     # -- composition -------------------------------------------------------------------------
     def add_material(self, material: Material) -> Material:
@@ -207,9 +237,27 @@ class Simulation:
     @records
     def add_particles(self, position, radius, material, velocity=None,
                       angular_velocity=None) -> np.ndarray:
-        """Add spheres at ``position`` (N, 3) with ``radius`` (N,) or scalar; returns their ids."""
-        position = np.asarray(position, dtype=np.float64).reshape(-1, 3)
-        radius = np.broadcast_to(np.asarray(radius, dtype=np.float64), (len(position),))
+        """Add spheres at ``position`` (N, 3) (or one (3,)) with ``radius`` (N,) or scalar,
+        ``velocity`` and ``angular_velocity`` (N, 3) or one (3,) for all; returns their ids."""
+        position = _numbers("position", position, "(N, 3): one [x, y, z] per particle (m)")
+        if position.shape == (3,):
+            position = position.reshape(1, 3)
+        if position.ndim != 2 or position.shape[1] != 3:
+            raise ConfigurationError("position", f"an array of shape {position.shape}",
+                                     "shape (N, 3): one [x, y, z] per particle (m), or (3,) "
+                                     "for one particle")
+        n = len(position)
+        radius = _numbers("radius", radius, f"a number or shape ({n},) (m)")
+        if radius.shape not in ((), (1,), (n,)):
+            raise ConfigurationError("radius", f"an array of shape {radius.shape}",
+                                     f"a number or shape ({n},): one per position (m)")
+        radius = np.broadcast_to(radius, (n,))
+        for key, values in (("velocity", velocity), ("angular_velocity", angular_velocity)):
+            if values is not None and _numbers(key, values, "(3,) or (N, 3)").shape not in (
+                    (3,), (1, 3), (n, 3)):
+                raise ConfigurationError(key, f"an array of shape {np.shape(values)}",
+                                         f"shape (3,) for all particles or ({n}, 3): one per "
+                                         "position")
         bad = np.flatnonzero(~(radius > 0.0) | ~np.isfinite(radius))
         if bad.size:
             raise ConfigurationError(f"radius[{bad[0]}]", float(radius[bad[0]]),
@@ -222,12 +270,27 @@ class Simulation:
             if values is not None and not np.all(np.isfinite(values)):
                 raise ConfigurationError(key, np.asarray(values).tolist(), "finite numbers")
         index = self._material_index(material)
+        self._require_deformable(index, "add_particles.material")
         ids = self.particles.append(position, radius, self.materials[index].density, index,
                                     velocity, angular_velocity)
         self._prepared = False
         return ids
 
+    def _require_deformable(self, index: int, key: str) -> None:
+        """Refuse a rigid material (``youngs_modulus = inf``) for particles: the Rayleigh time
+        step and every contact stiffness of a rigid sphere are 0 or infinite (dt would be 0
+        and time would never advance). Walls may be rigid."""
+        material = self.materials[index]
+        if material.is_rigid:
+            raise ConfigurationError(
+                f"material[{material.name}].youngs_modulus", material.youngs_modulus,
+                "a finite number > 0 (Pa) for a particle material (only wall materials may be "
+                f"rigid, youngs_modulus = inf); used by {key}")
+
     def _next_seed(self, seed):
+        if seed is not None and (is_boolean(seed) or not isinstance(seed, (int, np.integer))
+                                 or seed < 0):
+            raise ConfigurationError("fill.seed", seed, "a whole number ≥ 0, or None")
         self._fills += 1
         return self.seed * 1000003 + self._fills if seed is None else int(seed)
 
@@ -549,8 +612,72 @@ class Simulation:
             return 1
         return numba.get_num_threads()
 
+    def validate(self, steps: int | None = None, until: float | None = None) -> None:
+        """Run every check a run makes before its first step, without compiling the stepping
+        kernel (``granum check`` calls it; ``run`` makes the same checks, with the same errors):
+        particles inside the domain, no rigid particle material, the time step, walls, mesh
+        walls and factory regions clear of them, particles overlapping at start, and wall
+        motions no faster than the step limit over ``steps`` steps or ``until`` (s) (the
+        first :data:`WALL_SPEED_CHECK_STEPS` steps when neither is given). Builds the
+        neighbour lists (law-independent kernels); the next run prepares afresh."""
+        self._check_run_arguments(steps, until, required=False)
+        if not self._prepared:
+            stats = dict(self._stats)
+            self._set_up()
+            self._stats = stats  # a check is no rebuild: the sort schedule stays the run's
+        if steps is None and until is None:
+            steps = WALL_SPEED_CHECK_STEPS
+        self._check_wall_speed(self.step + self._target_steps(steps, until))
+
+    def _check_run_arguments(self, steps, until, required: bool = True) -> None:
+        """Refuse run lengths that are not a whole number of steps ≥ 0 or a finite time."""
+        if (steps is None) == (until is None) and (required or steps is not None):
+            raise ConfigurationError("run", {"steps": steps, "until": until},
+                                     "exactly one of steps or until")
+        if until is not None and (is_boolean(until) or not isinstance(
+                until, (int, float, np.integer, np.floating)) or not math.isfinite(until)):
+            raise ConfigurationError("run.until", until, "a finite simulated time (s)")
+        if steps is not None and (is_boolean(steps) or not isinstance(
+                steps, (int, float, np.integer, np.floating)) or not math.isfinite(steps)
+                or int(steps) != steps or steps < 0):
+            raise ConfigurationError("run.steps", steps, "a whole number ≥ 0")
+
+    def _target_steps(self, steps, until) -> int:
+        if until is not None:
+            return max(int(round((float(until) - self.time) / self._dt)), 0)
+        return int(steps)
+
+    def _check_wall_speed(self, last_step: int) -> None:
+        """Refuse before stepping a wall motion that would move a wall faster than the step
+        limit (``WallTables.check_speed``) in a step up to ``last_step`` not checked yet."""
+        first = max(self.step, self._speed_checked_to)
+        if last_step > first and self._walls.any_moving:
+            self._walls.check_speed(self.time + (first - self.step) * self._dt, self._dt,
+                                    last_step - first)
+        self._speed_checked_to = max(self._speed_checked_to, last_step)
+
     def _prepare(self):
+        self._set_up()
+        if self.step == 0:
+            self._compute_forces()
+        else:
+            # preparing again between runs (a wall or particles added): the force arrays hold
+            # the last step's forces, which the next kick needs; a new evaluation would advance
+            # the tangential springs a second time for this step. New particles start with
+            # their weight; their contacts enter at the next step.
+            state = self.particles
+            fresh = ~state.force.any(axis=1)
+            state.force[fresh] = state.mass[fresh, None] * self.gravity
+        self._prepared = True
+
+    def _set_up(self):
+        """Everything ``_prepare`` does before the first force evaluation: checks, time step,
+        pair table (the kernel module is imported, not compiled), cells, walls, buffers,
+        lists, start overlaps."""
         self._check_geometry()
+        for index, factory in enumerate(self._factories):
+            self._require_deformable(self._material_index(factory.material),
+                                     f"factories[{index}]")
         self._dt = self.dt
         self._threads = self._thread_count()
         numba.set_num_threads(self._threads)
@@ -579,17 +706,10 @@ class Simulation:
             self._wall_list = None
         self._rebuild(sort=True, carry=self._nlist is not None)
         self._check_start_overlaps()
-        if self.step == 0:
-            self._compute_forces()
-        else:
-            # preparing again between runs (a wall or particles added): the force arrays hold
-            # the last step's forces, which the next kick needs; a new evaluation would advance
-            # the tangential springs a second time for this step. New particles start with
-            # their weight; their contacts enter at the next step.
-            state = self.particles
-            fresh = ~state.force.any(axis=1)
-            state.force[fresh] = state.mass[fresh, None] * self.gravity
-        self._prepared = True
+        if hasattr(self, "_check_start_wall_overlaps"):  # another branch adds it (issue #17)
+            self._check_start_wall_overlaps()
+        self._speed_checked_to = self.step
+        self._check_wall_speed(self.step + WALL_SPEED_CHECK_STEPS)
 
     def _check_start_overlaps(self):
         if self.step > 0 or len(self.particles) == 0:
@@ -699,16 +819,10 @@ class Simulation:
 
     def run(self, steps: int | None = None, until: float | None = None) -> None:
         """Advance ``steps`` steps, or until simulated time ``until`` (s)."""
-        if (steps is None) == (until is None):
-            raise ConfigurationError("run", {"steps": steps, "until": until},
-                                     "exactly one of steps or until")
+        self._check_run_arguments(steps, until)
         self.prepare()
-        if until is not None:
-            target = int(round((float(until) - self.time) / self._dt))
-        else:
-            if int(steps) != steps or steps < 0:
-                raise ConfigurationError("run.steps", steps, "a whole number ≥ 0")
-            target = int(steps)
+        target = self._target_steps(steps, until)
+        self._check_wall_speed(self.step + target)
         numba.set_num_threads(self._threads)
         started = wallclock.perf_counter()
         remaining = max(target, 0)

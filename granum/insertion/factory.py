@@ -119,6 +119,9 @@ class Factory:
         if on_shortfall not in ("raise", "warn"):
             raise ConfigurationError("factory.on_shortfall", on_shortfall, "'raise' or 'warn'")
         self.on_shortfall = on_shortfall
+        if seed is not None and (isinstance(seed, (bool, np.bool_))
+                                 or not isinstance(seed, (int, np.integer)) or seed < 0):
+            raise ConfigurationError("factory.seed", seed, "a whole number ≥ 0, or None")
         self.seed = seed
         self.max_attempts = int(max_attempts)
         self.inserted = 0

@@ -7,6 +7,7 @@ import numpy as np
 from ..distributions import Distribution, make_distribution
 from ..errors import ConfigurationError, FillError, require_positive, require_range
 from ..kernels.placement import REGION_BOX, place_in_region
+from ..memory import require_fits
 
 
 def _box(key, lower, upper):
@@ -26,6 +27,8 @@ def random_fill(lower, upper, count: int, radius: Distribution, seed: int = 0,
     lower, upper = _box("fill", lower, upper)
     if int(count) != count or count < 0:
         raise ConfigurationError("fill.count", count, "a whole number ≥ 0")
+    existing = 0 if existing_position is None else len(existing_position)
+    require_fits("fill.count", existing + int(count), value=count)  # before any allocation
     distribution = make_distribution(radius)
     rng = np.random.default_rng(seed)
     radii = np.sort(distribution.sample(rng, int(count)))[::-1].copy()
@@ -49,6 +52,13 @@ def random_fill(lower, upper, count: int, radius: Distribution, seed: int = 0,
     return positions, radii
 
 
+def lattice_sites(lower, upper, spacing: float) -> np.ndarray:
+    """Lattice sites along x, y and z of a lattice fill of [lower, upper] (nothing allocated:
+    the memory check counts them before the fill)."""
+    return np.floor((np.asarray(upper, dtype=np.float64) - np.asarray(lower, dtype=np.float64))
+                    / float(spacing)).astype(np.int64)
+
+
 def lattice_fill(lower, upper, spacing: float, radius, seed: int = 0, jitter: float = 0.0,
                  count: int | None = None):
     """Spheres on a simple cubic lattice of ``spacing`` (m) filling [lower, upper] from the
@@ -65,9 +75,14 @@ def lattice_fill(lower, upper, spacing: float, radius, seed: int = 0, jitter: fl
     if 2.0 * distribution.largest > spacing:
         raise ConfigurationError("lattice.spacing", spacing,
                                  f"≥ the largest diameter {2 * distribution.largest} m")
-    sites = np.floor((upper - lower) / spacing).astype(int)
+    sites = lattice_sites(lower, upper, spacing)
     if np.any(sites < 1):
         raise FillError(f"lattice spacing {spacing} m is larger than the region")
+    total = int(np.prod([int(s) for s in sites]))  # Python ints: no overflow
+    if count is None:
+        require_fits("lattice.spacing", total, value=spacing)  # before the grid is allocated
+    else:
+        require_fits("lattice.count", min(total, int(count)), value=count)
     grid = np.stack(np.meshgrid(*[np.arange(s) for s in sites], indexing="ij"), axis=-1)
     grid = grid.reshape(-1, 3)
     grid = grid[np.lexsort((grid[:, 0], grid[:, 1], grid[:, 2]))]

@@ -175,20 +175,57 @@ def _as_mesh(mesh) -> TriangleMesh:
                              "a TriangleMesh, a trimesh.Trimesh or (vertices, faces)")
 
 
+def _binary_stl_defect(path: Path) -> str | None:
+    """Why an .stl file cannot be a whole binary STL, or None (an ASCII STL, or a binary one of
+    the right length). A binary STL is an 80-byte header, a triangle count (uint32) and 50
+    bytes per triangle, so its length is known; trimesh reports a truncated file as a failed
+    text decoding ("No module named 'charset_normalizer'")."""
+    if path.suffix.lower() != ".stl":
+        return None
+    size = path.stat().st_size
+    with path.open("rb") as file:
+        head = file.read(1024)
+    if head.lstrip().startswith(b"solid") and (b"facet" in head or b"endsolid" in head):
+        return None  # ASCII
+    if size < 84:
+        return (f"{size} bytes is shorter than the 84-byte header of a binary STL (and it is "
+                "not an ASCII STL)")
+    count = int.from_bytes(head[80:84], "little")
+    expected = 84 + 50 * count
+    if size != expected:
+        return (f"a binary STL whose header announces {count} triangles ({expected} bytes) but "
+                f"the file has {size} bytes: it is truncated or damaged")
+    return None
+
+
 def read_mesh(path, scale: float = 1.0) -> TriangleMesh:
     """Read an STL, OBJ (or any format trimesh reads) file; ``scale`` converts its units to m
     (``scale=1e-3`` for millimetres). Vertices are merged (trimesh ``process=True``)."""
     path = Path(path)
+    if path.is_dir():
+        raise GeometryError(f"cannot read mesh file {str(path)!r}: it is a folder, not a file")
     if not path.is_file():
         raise GeometryError(f"cannot read mesh file {str(path)!r}: no such file")
+    defect = _binary_stl_defect(path)
+    if defect:
+        raise GeometryError(f"cannot read mesh file {str(path)!r}: {defect}")
     try:
         import trimesh
 
-        loaded = trimesh.load(str(path), force="mesh", process=True)
+        # read as written (process=False) so that non-finite vertices are seen, not dropped
+        loaded = trimesh.load(str(path), force="mesh", process=False)
     except Exception as error:  # trimesh raises many kinds for a broken file
         raise GeometryError(f"cannot read mesh file {str(path)!r}: {error}") from error
     if not hasattr(loaded, "faces") or len(loaded.faces) == 0:
         raise GeometryError(f"cannot read mesh file {str(path)!r}: it holds no triangles")
+    vertices = np.asarray(loaded.vertices, dtype=np.float64)
+    bad = np.flatnonzero(~np.all(np.isfinite(vertices), axis=1))
+    if bad.size:
+        raise GeometryError(f"cannot read mesh file {str(path)!r}: {bad.size} vertices have "
+                            f"non-finite coordinates (NaN or inf), e.g. vertex {int(bad[0])} "
+                            f"at {vertices[bad[0]].tolist()}")
+    loaded = trimesh.Trimesh(vertices=vertices, faces=np.asarray(loaded.faces),
+                             process=True)  # merge duplicated vertices, as before
     mesh = _as_mesh(loaded).transformed(scale=float(scale))
     mesh.source = {"file": str(path), "scale": scale}
     return mesh
@@ -233,6 +270,10 @@ class MeshWall(Wall):
         if problems and not repair:
             raise GeometryError("mesh refused: " + "; ".join(problems)
                                 + " — pass repair=True to drop them")
+        if len(set(report["degenerate"]) | set(report["duplicate"])) == len(mesh):
+            raise GeometryError(f"mesh refused: all {len(mesh)} triangles are degenerate "
+                                "(zero area) or duplicated, so repair=True would leave none; "
+                                "check the file's contents and its scale")
         if repair and (problems or report["inconsistent"]):
             mesh = mesh.repaired(report)
             warnings.warn(f"mesh repaired: {'; '.join(problems) or 'winding fixed'}",

@@ -229,7 +229,6 @@ class WallTables:
         self.motion_table = np.zeros((steps, n, WALL_MOTION_WIDTH))
         allowed = steps
         rebuild = False
-        limit = self.max_step_fraction * self.smallest_radius
         for w in moving:
             rotation, offset, omega, velocity, centre = self._states(w, times)
             self.pose_table[:, w, 0:9] = rotation.reshape(steps, 9)
@@ -239,16 +238,7 @@ class WallTables:
             self.motion_table[:, w, 6:9] = centre
             features = self._features(w, np.concatenate([self._pose[w][0][None], rotation]),
                                       np.concatenate([self._pose[w][1][None], offset]))
-            step_moves = self._distance(w, np.diff(features, axis=0))
-            if step_moves.max() > limit:
-                k = int(np.argmax(step_moves))
-                raise ConfigurationError(
-                    f"walls[{w}].motion", repr(self.motions[w]),
-                    f"a motion that moves the wall at most max_step_fraction × smallest radius "
-                    f"= {self.max_step_fraction} × {self.smallest_radius:.4g} = {limit:.4g} m "
-                    f"per step; it moves {step_moves[k]:.4g} m in the step ending at "
-                    f"t = {times[k]:.6g} s (lower its speed, or dt to ≤ "
-                    f"{dt * limit / step_moves[k]:.3g} s)")
+            self._refuse_fast_step(w, self._distance(w, np.diff(features, axis=0)), times, dt)
             since_build = self._displacement(w, rotation, offset, self._build_pose[w])
             budget = 0.5 * self.skin + (self.slack if self.kind[w] == WALL_MESH else 0.0)
             over = np.flatnonzero(since_build > budget)
@@ -259,6 +249,35 @@ class WallTables:
         if rebuild:
             return 0, True
         return allowed, False
+
+    def _refuse_fast_step(self, w, step_moves, times, dt) -> None:
+        """Raise the step-limit error if wall w moves more than the limit in one of the steps
+        ending at ``times`` (``step_moves``: how far it moved in each)."""
+        limit = self.max_step_fraction * self.smallest_radius
+        if step_moves.size and step_moves.max() > limit:
+            k = int(np.flatnonzero(step_moves > limit)[0])  # the first step too far
+            raise ConfigurationError(
+                f"walls[{w}].motion", repr(self.motions[w]),
+                f"a motion that moves the wall at most max_step_fraction × smallest radius "
+                f"= {self.max_step_fraction} × {self.smallest_radius:.4g} = {limit:.4g} m "
+                f"per step; it moves {step_moves[k]:.4g} m in the step ending at "
+                f"t = {times[k]:.6g} s (lower its speed, or dt to ≤ "
+                f"{dt * limit / step_moves[k]:.3g} s)")
+
+    def check_speed(self, time: float, dt: float, steps: int, block: int = 4096) -> None:
+        """Refuse, before stepping, a motion that :meth:`plan_chunk` would refuse in one of the
+        ``steps`` steps from ``time`` (same limit, same message); nothing is tabled or moved.
+        Evaluated ``block`` steps at a time so a long run does not hold all its poses."""
+        for w in np.flatnonzero(self.moving):
+            rotation, offset = self._states(w, [time])[:2]
+            previous = self._features(w, rotation, offset)
+            for first in range(0, int(steps), block):
+                times = time + dt * np.arange(first + 1, min(first + block, int(steps)) + 1)
+                rotation, offset = self._states(w, times)[:2]
+                features = np.concatenate([previous, self._features(w, rotation, offset)])
+                self._refuse_fast_step(w, self._distance(w, np.diff(features, axis=0)), times,
+                                       dt)
+                previous = features[-1:]
 
     def reached(self, steps: int, in_step: bool, kernel_posed: bool) -> None:
         """The kernel completed ``steps`` planned steps of the chunk (and, if ``in_step``,
