@@ -1546,8 +1546,8 @@ def _radius_from(radius):
     return radius.model_dump() if isinstance(radius, BaseModel) else radius
 
 
-def _walls_from(spec, material, folder: Path) -> list:
-    """The walls of one ``walls`` entry (a box is six planes sharing one motion)."""
+def _walls_from(spec, material, folder: Path, key: str = "") -> list:
+    """The walls of one ``walls`` entry ``key`` (a box is six planes sharing one motion)."""
     from . import walls
     from .walls.motion import make_motion
 
@@ -1564,6 +1564,7 @@ def _walls_from(spec, material, folder: Path) -> list:
                                center=spec.center, torque_point=spec.torque_point,
                                repair=spec.repair, label=spec.label)]
     for wall in made:
+        wall.case_key = key  # messages name the entry, not the engine's wall index
         wall.motion = motion
         wall.velocity = np.asarray(spec.velocity, dtype=np.float64)
         wall.angular_velocity = np.asarray(spec.angular_velocity, dtype=np.float64)
@@ -1633,8 +1634,8 @@ def build_simulation(source, threads: int | None = None):
             contact=_contact_from(i.contact)))
     folder = _folder(origin)
     for index, w in enumerate(spec.walls):
-        at(f"walls[{index}]", lambda w=w: simulation.add_walls(
-            _walls_from(w, materials[w.material], folder)))
+        at(f"walls[{index}]", lambda w=w, index=index: simulation.add_walls(
+            _walls_from(w, materials[w.material], folder, f"walls[{index}]")))
     for index, p in enumerate(spec.particles):
         material = materials[p.material]
         if p.type == "random":

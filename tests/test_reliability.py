@@ -263,15 +263,16 @@ BAD = [
         "materials[0].density", "finite"),
     Bad("degenerate mesh", check_case(_add("walls", lambda f: _mesh_wall(str(
         _degenerate_obj(f).name)))), gc.CaseError, "walls[1]", "repair=True"),
-    # engine messages count walls as the engine holds them: the open box is walls[0]–[4]
+    # engine messages name the case entry (walls[1]), not the engine's wall (walls[5]: the
+    # open box is five planes)
     Bad("wall motion too fast", check_case(_add("walls", FAST_FLOOR)), ConfigurationError,
-        "walls[5].motion", "max_step_fraction"),
+        "walls[1].motion", "max_step_fraction"),
     Bad("overlapping particles", check_case(_set("particles", [OVERLAPPING])), GeometryError,
         "overlap_tolerance", "overlap at start"),
     Bad("factory region cutting a triangle", check_case(_both(
         _add("walls", lambda f: _mesh_wall(str(_plate_obj(f)))),
         _add("factories", FACTORY_ACROSS_PLATE))), GeometryError, "factories[0].region",
-        "overlaps walls[5] (mesh"),
+        "overlaps walls[1] (mesh"),
     # -- 11. a rigid particle material
     Bad("youngs_modulus: .inf on a particle material", check_case(
         _set("materials.0.youngs_modulus", math.inf)), gc.CaseError,

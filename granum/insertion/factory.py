@@ -44,7 +44,7 @@ def region_wall_conflicts(region, walls, spacing) -> list[str]:
         if wall.kind == WALL_PLANE:
             side = (points - wall.point) @ wall.normal
             if np.any(side < 0):
-                conflicts.append(f"walls[{index}] (plane through {wall.point.tolist()})")
+                conflicts.append(f"{wall.key(index)} (plane through {wall.point.tolist()})")
         elif wall.kind == WALL_CYLINDER:
             d = points - wall.base
             h = d @ wall.axis
@@ -55,7 +55,7 @@ def region_wall_conflicts(region, walls, spacing) -> list[str]:
             else:
                 crossing = np.any(within & (rho < wall.radius))
             if crossing:
-                conflicts.append(f"walls[{index}] (cylinder of radius {wall.radius} m)")
+                conflicts.append(f"{wall.key(index)} (cylinder of radius {wall.radius} m)")
         elif wall.kind == WALL_MESH:
             tri = wall.triangles
             lo = tri.min(axis=1)
@@ -64,7 +64,7 @@ def region_wall_conflicts(region, walls, spacing) -> list[str]:
             for t in near:
                 samples = _triangle_samples(tri[t], spacing)
                 if np.any(region.contains(samples)):
-                    conflicts.append(f"walls[{index}] (mesh, triangle {int(t)})")
+                    conflicts.append(f"{wall.key(index)} (mesh, triangle {int(t)})")
                     break
     return conflicts
 

@@ -53,6 +53,11 @@ class Wall:
         self.torque_point = self.center.copy()
         self.history = WallHistory()
 
+    def key(self, index: int) -> str:
+        """How messages name this wall: the case-file entry it was built from (``walls[1]``;
+        a box's planes share their entry), else ``walls[index]`` of ``simulation.walls``."""
+        return getattr(self, "case_key", None) or f"walls[{index}]"
+
     def reference_points(self):
         """Points whose displacement bounds the wall's (None: use the domain's corners)."""
         return None

@@ -61,7 +61,7 @@ class WallTables:
             try:
                 self.motions.append(make_motion(w.motion))
             except ConfigurationError as error:
-                raise ConfigurationError(f"walls[{index}].motion", error.value,
+                raise ConfigurationError(f"{w.key(index)}.motion", error.value,
                                          error.allowed) from None
             self.motion[index, 0:3] = w.velocity
             self.motion[index, 3:6] = w.angular_velocity
@@ -257,7 +257,7 @@ class WallTables:
         if step_moves.size and step_moves.max() > limit:
             k = int(np.flatnonzero(step_moves > limit)[0])  # the first step too far
             raise ConfigurationError(
-                f"walls[{w}].motion", repr(self.motions[w]),
+                f"{self.walls[w].key(w)}.motion", repr(self.motions[w]),
                 f"a motion that moves the wall at most max_step_fraction × smallest radius "
                 f"= {self.max_step_fraction} × {self.smallest_radius:.4g} = {limit:.4g} m "
                 f"per step; it moves {step_moves[k]:.4g} m in the step ending at "
