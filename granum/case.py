@@ -1465,10 +1465,20 @@ def case_particle_count(spec) -> int:
     return sum(_entry_count(entry)[0] for entry in spec.particles)
 
 
+def _count_sources(spec) -> list[tuple[int, str, Any]]:
+    """(spheres, key path, value) of what puts particles in a case: its particles entries and
+    the factories with a ``total`` (a factory without one has no bound to count)."""
+    out = [(count, f"particles[{i}].{key}", value)
+           for i, (count, key, value) in enumerate(_entry_count(e) for e in spec.particles)]
+    out += [(f.total, f"factories[{i}].total", f.total) for i, f in enumerate(spec.factories)
+            if f.total is not None]
+    return out
+
+
 def case_memory_estimate(spec) -> dict:
     """:func:`granum.memory.run_bytes` for a validated case, before anything is built: its
-    particles entries, its thread count (all Numba threads when null), its walls and the
-    history slots of its contact model."""
+    particles entries and factory totals, its thread count (all Numba threads when null), its
+    walls and the history slots of its contact model; ``count`` is the particles counted."""
     import numba
 
     from .memory import run_bytes
@@ -1479,25 +1489,25 @@ def case_memory_estimate(spec) -> dict:
     except GranumError:  # reported by the law checks
         slots = 1
     walls = sum(6 if w.type == "box" else 1 for w in spec.walls)
-    return run_bytes(case_particle_count(spec), threads, slots, walls)
+    count = sum(source[0] for source in _count_sources(spec))
+    return {**run_bytes(count, threads, slots, walls), "count": count}
 
 
 def _memory_issues(spec) -> list[Issue]:
-    """Particles entries whose run would not fit in the memory available now, at the entry
-    that asks for the most (a fill of 10⁹ spheres, a lattice over a 100 m cube)."""
+    """A case whose run would not fit in the memory available now, at the entry that asks for
+    the most (a fill of 10⁹ spheres, a lattice over a 100 m cube, a factory's total)."""
     from .memory import available_bytes, refusal
 
-    if not spec.particles:
+    sources = _count_sources(spec)
+    if not sources:
         return []
     estimate = case_memory_estimate(spec)
     limit = available_bytes()
     if limit is None or estimate["total"] <= limit:
         return []
-    counts = [_entry_count(entry) for entry in spec.particles]
-    index = max(range(len(counts)), key=lambda i: counts[i][0])
-    _, key, value = counts[index]
-    return [Issue(f"particles[{index}].{key}", f"{_show(value)} is not allowed: "
-                  + refusal(case_particle_count(spec), estimate, limit))]
+    _, path, value = max(sources, key=lambda source: source[0])
+    return [Issue(path, f"{_show(value)} is not allowed: "
+                  + refusal(estimate["count"], estimate, limit))]
 
 
 def validate_case(source):

@@ -163,7 +163,7 @@ def output_estimate(sim, steps: int, dt: float) -> list[tuple[str, int, float]]:
 def cmd_info(args) -> int:
     import numba
 
-    from .case import case_hash, case_memory_estimate, case_particle_count, validate_case
+    from .case import case_hash, case_memory_estimate, validate_case
     from .memory import available_bytes
     from .simulation import Simulation
 
@@ -172,8 +172,8 @@ def cmd_info(args) -> int:
         spec = spec.model_copy(update={"threads": args.threads})
     early = case_memory_estimate(spec)
     available = available_bytes()
-    print(f"estimate before building: {case_particle_count(spec)} particles from the particles "
-          f"entries, memory about {_bytes(early['total'])}"
+    print(f"estimate before building: {early['count']} particles (particles entries and "
+          f"factory totals), memory about {_bytes(early['total'])}"
           + (f" of {_bytes(available)} available" if available is not None else ""))
     sim = Simulation.from_case(args.case) if args.threads is None else _from_case(
         args.case, args.threads)

@@ -297,6 +297,11 @@ BAD = [
             "type": "lattice", "lower": [0, 0, 0], "upper": [100, 100, 100], "spacing": 0.01,
             "radius": 4e-3, "material": "soybean"}]))), gc.CaseError, "particles[0].spacing",
         "available"),
+    Bad("a factory of 10⁹ particles", check_case(_add("factories", {
+        **FACTORY_ACROSS_PLATE, "total": 10 ** 9})), gc.CaseError, "factories[0].total",
+        "available"),
+    Bad("API factory of 10⁹ particles", api(lambda f: _factory_sim(10 ** 9).validate()),
+        ConfigurationError, "factories[0].total", "available"),
     Bad("API 10⁹ particles", api(lambda f: _sim()[0].fill_random(
         (0.01,) * 3, (0.09,) * 3, 10 ** 9, 1e-4, "soybean")), ConfigurationError, "fill.count",
         "available"),
@@ -326,6 +331,13 @@ BAD = [
         TriangleMesh([[0, 0, 0], [1, 0, 0], [2, 0, 0]], [[0, 1, 2]]), STEEL, repair=True)),
         GeometryError, "all 1 triangles", "would leave none"),
 ]
+
+
+def _factory_sim(total):
+    sim, bean = _sim()
+    sim.add_factory(gr.Factory(gr.insertion.BoxRegion((0.02,) * 3, (0.08,) * 3), bean, 2e-3,
+                               rate=100, total=total))
+    return sim
 
 
 def _sim_outside():

@@ -27,6 +27,7 @@ from ..distributions import make_distribution
 from ..errors import ConfigurationError, FillError, GeometryError, require_positive
 from ..kernels.codes import WALL_CYLINDER, WALL_MESH, WALL_PLANE
 from ..kernels.placement import place_in_region
+from ..memory import require_fits
 from ..recording import keeps_arguments
 from .region import make_region
 
@@ -150,6 +151,9 @@ class Factory:
             raise GeometryError(f"{key}: {self.region!r} overlaps {', '.join(conflicts[:3])}; "
                                 "particles inserted there would start inside the wall — move "
                                 "the region clear of the walls")
+        if self.total is not None:  # a bounded factory: will its particles fit in memory?
+            require_fits(f"factories[{index}].total", len(simulation.particles) + self.total,
+                         value=self.total)
         if self._rng is None:
             seed = (simulation.seed * 7919 + 17 * index + 1) if self.seed is None else self.seed
             self._rng = np.random.default_rng(seed)
