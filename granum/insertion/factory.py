@@ -27,6 +27,7 @@ from ..distributions import make_distribution
 from ..errors import ConfigurationError, FillError, GeometryError, require_positive
 from ..kernels.codes import WALL_CYLINDER, WALL_MESH, WALL_PLANE
 from ..kernels.placement import place_in_region
+from ..memory import require_fits
 from ..recording import keeps_arguments
 from .region import make_region
 
@@ -44,7 +45,7 @@ def region_wall_conflicts(region, walls, spacing) -> list[str]:
         if wall.kind == WALL_PLANE:
             side = (points - wall.point) @ wall.normal
             if np.any(side < 0):
-                conflicts.append(f"walls[{index}] (plane through {wall.point.tolist()})")
+                conflicts.append(f"{wall.key(index)} (plane through {wall.point.tolist()})")
         elif wall.kind == WALL_CYLINDER:
             d = points - wall.base
             h = d @ wall.axis
@@ -55,7 +56,7 @@ def region_wall_conflicts(region, walls, spacing) -> list[str]:
             else:
                 crossing = np.any(within & (rho < wall.radius))
             if crossing:
-                conflicts.append(f"walls[{index}] (cylinder of radius {wall.radius} m)")
+                conflicts.append(f"{wall.key(index)} (cylinder of radius {wall.radius} m)")
         elif wall.kind == WALL_MESH:
             tri = wall.triangles
             lo = tri.min(axis=1)
@@ -64,7 +65,7 @@ def region_wall_conflicts(region, walls, spacing) -> list[str]:
             for t in near:
                 samples = _triangle_samples(tri[t], spacing)
                 if np.any(region.contains(samples)):
-                    conflicts.append(f"walls[{index}] (mesh, triangle {int(t)})")
+                    conflicts.append(f"{wall.key(index)} (mesh, triangle {int(t)})")
                     break
     return conflicts
 
@@ -119,6 +120,9 @@ class Factory:
         if on_shortfall not in ("raise", "warn"):
             raise ConfigurationError("factory.on_shortfall", on_shortfall, "'raise' or 'warn'")
         self.on_shortfall = on_shortfall
+        if seed is not None and (isinstance(seed, (bool, np.bool_))
+                                 or not isinstance(seed, (int, np.integer)) or seed < 0):
+            raise ConfigurationError("factory.seed", seed, "a whole number ≥ 0, or None")
         self.seed = seed
         self.max_attempts = int(max_attempts)
         self.inserted = 0
@@ -147,6 +151,9 @@ class Factory:
             raise GeometryError(f"{key}: {self.region!r} overlaps {', '.join(conflicts[:3])}; "
                                 "particles inserted there would start inside the wall — move "
                                 "the region clear of the walls")
+        if self.total is not None:  # a bounded factory: will its particles fit in memory?
+            require_fits(f"factories[{index}].total", len(simulation.particles) + self.total,
+                         value=self.total)
         if self._rng is None:
             seed = (simulation.seed * 7919 + 17 * index + 1) if self.seed is None else self.seed
             self._rng = np.random.default_rng(seed)
