@@ -522,6 +522,7 @@ class Simulation:
             row = np.zeros(layout.width)
             row[codes.PAIR_MODEL_COLUMN] = index_of[id(model)]
             row[codes.PAIR_REACH_COLUMN] = model.reach(pair, largest_radius)
+            row[codes.PAIR_LEVER_COLUMN] = model.lever_shortening()
             for name, value in model.values_for(pair).items():
                 row[layout.columns[name]] = value
             table[a, b] = row

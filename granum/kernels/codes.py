@@ -19,7 +19,10 @@ WALL_GEOMETRY_WIDTH = 10
 WALL_MOTION_WIDTH = 9
 
 # Pair-property table: column 0 is the contact model index, column 1 the reach (interaction
-# distance beyond contact, m); law properties follow.
+# distance beyond contact, m), column 2 the lever shortening λ (the lever arm of the tangential
+# force and the contact point's spin velocity use r - λ δ instead of r: 0 by default, 1/2 in
+# LIGGGHTS' convention; LawPart.lever_shortening); law properties follow.
 PAIR_MODEL_COLUMN = 0
 PAIR_REACH_COLUMN = 1
-PAIR_FIRST_PROPERTY_COLUMN = 2
+PAIR_LEVER_COLUMN = 2
+PAIR_FIRST_PROPERTY_COLUMN = 3

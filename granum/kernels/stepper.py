@@ -30,8 +30,11 @@ alike in both places and a run split into chunks gives the same numbers as one r
 other fast-math liberty is taken, so NaN checks stay meaningful and results stay deterministic
 for a given machine.
 
-The contact lever arm is the particle radius (Cundall & Strack 1979), as in the analytic
-rigid-body results of Chung & Ooi (2011) that the validation tests compare against.
+The contact lever arm is r - λ δ, λ from the pair table (``PAIR_LEVER_COLUMN``): 0 by default,
+the particle radius (Cundall & Strack 1979), as in the analytic rigid-body results of Chung & Ooi
+(2011) that the validation tests compare against; 1/2 in LIGGGHTS' convention (its
+surface_model_default.h, SurfaceModel<SURFACE_DEFAULT>::surfacesIntersect, uses r - δ/2 for
+both the contact velocity and the torque, walls included).
 """
 
 import math
@@ -42,6 +45,7 @@ from numba import njit, prange
 from granum.kernels.codes import (
     FORWARD_EULER,
     LEAPFROG,
+    PAIR_LEVER_COLUMN,
     PAIR_REACH_COLUMN,
     STATUS_DONE,
     STATUS_NAN,
@@ -255,15 +259,16 @@ def _wall_contact_load(i, w, mat_i, mat_w, overlap, nx, ny, nz, px, py, pz, ri, 
 
     The wall's velocity at p is v_w + ω_w × (p - centre); a wall has infinite mass and radius,
     so m* = m_i and R* = r_i."""
+    li = ri - pair_props[mat_i, mat_w, PAIR_LEVER_COLUMN] * overlap
     ox = px - wall_motion[w, 6]
     oy = py - wall_motion[w, 7]
     oz = pz - wall_motion[w, 8]
     wwx = wall_motion[w, 3]
     wwy = wall_motion[w, 4]
     wwz = wall_motion[w, 5]
-    sx = ri * angular_velocity[i, 0]
-    sy = ri * angular_velocity[i, 1]
-    sz = ri * angular_velocity[i, 2]
+    sx = li * angular_velocity[i, 0]
+    sy = li * angular_velocity[i, 1]
+    sz = li * angular_velocity[i, 2]
     vx = velocity[i, 0] + sy * nz - sz * ny - (wall_motion[w, 0] + wwy * oz - wwz * oy)
     vy = velocity[i, 1] + sz * nx - sx * nz - (wall_motion[w, 1] + wwz * ox - wwx * oz)
     vz = velocity[i, 2] + sx * ny - sy * nx - (wall_motion[w, 2] + wwx * oy - wwy * ox)
@@ -283,7 +288,7 @@ def _wall_contact_load(i, w, mat_i, mat_w, overlap, nx, ny, nz, px, py, pz, ri, 
     wbuf[w, 3] -= oy * fz - oz * fy
     wbuf[w, 4] -= oz * fx - ox * fz
     wbuf[w, 5] -= ox * fy - oy * fx
-    return fx, fy, fz, ri * cx + rtx, ri * cy + rty, ri * cz + rtz
+    return fx, fy, fz, li * cx + rtx, li * cy + rty, li * cz + rtz
 
 
 @njit(parallel=True, cache=True, fastmath={"contract"})
@@ -361,11 +366,14 @@ def _pair_forces(dt, position, velocity, angular_velocity, force, torque, radius
                 ny = dy * inv_dist
                 nz = dz * inv_dist
                 overlap = ri + rj - dist
-                # velocity of i relative to j at the contact point:
-                # v_i - v_j + (r_i w_i + r_j w_j) x n
-                sx = ri * angular_velocity[i, 0] + rj * angular_velocity[j, 0]
-                sy = ri * angular_velocity[i, 1] + rj * angular_velocity[j, 1]
-                sz = ri * angular_velocity[i, 2] + rj * angular_velocity[j, 2]
+                # lever arms l = r - λ δ (see the module docstring); velocity of i relative to j
+                # at the contact point: v_i - v_j + (l_i w_i + l_j w_j) x n
+                lever = pair_props[mat_i, mat_j, PAIR_LEVER_COLUMN] * overlap
+                li = ri - lever
+                lj = rj - lever
+                sx = li * angular_velocity[i, 0] + lj * angular_velocity[j, 0]
+                sy = li * angular_velocity[i, 1] + lj * angular_velocity[j, 1]
+                sz = li * angular_velocity[i, 2] + lj * angular_velocity[j, 2]
                 vx = velocity[i, 0] - velocity[j, 0] + sy * nz - sz * ny
                 vy = velocity[i, 1] - velocity[j, 1] + sz * nx - sx * nz
                 vz = velocity[i, 2] - velocity[j, 2] + sx * ny - sy * nx
@@ -388,16 +396,16 @@ def _pair_forces(dt, position, velocity, angular_velocity, force, torque, radius
                 fbuf[j, 0] -= fx
                 fbuf[j, 1] -= fy
                 fbuf[j, 2] -= fz
-                # torques: lever r_i n on i and -r_j n on j, both give r n x ft; rolling +/-.
+                # torques: lever l_i n on i and -l_j n on j, both give l n x ft; rolling +/-.
                 cx = ny * ftz - nz * fty
                 cy = nz * ftx - nx * ftz
                 cz = nx * fty - ny * ftx
-                tix += ri * cx + rtx
-                tiy += ri * cy + rty
-                tiz += ri * cz + rtz
-                tbuf[j, 0] += rj * cx - rtx
-                tbuf[j, 1] += rj * cy - rty
-                tbuf[j, 2] += rj * cz - rtz
+                tix += li * cx + rtx
+                tiy += li * cy + rty
+                tiz += li * cz + rtz
+                tbuf[j, 0] += lj * cx - rtx
+                tbuf[j, 1] += lj * cy - rty
+                tbuf[j, 2] += lj * cz - rtz
             for k in range(wall_row_start[i], wall_row_start[i + 1]):
                 w = wall_index[k]
                 mat_w = wall_material[w]

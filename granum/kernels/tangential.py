@@ -65,3 +65,40 @@ def spring_dashpot_capped(sx, sy, sz, vtx, vty, vtz, stiffness, damping, limit, 
             sy = -fy * compliance
             sz = -fz * compliance
     return fx, fy, fz, sx, sy, sz
+
+
+@njit(cache=True, inline="always")
+def spring_capped_dashpot_when_sticking(sx, sy, sz, nx, ny, nz, vtx, vty, vtz, stiffness,
+                                        damping, limit, dt):
+    """LIGGGHTS' order of a history step (tangential_model_history.h,
+    TangentialModel<TANGENTIAL_HISTORY>::surfacesIntersect, read for this note): increment the
+    spring by v_t dt, then drop its normal part (no rescaling); cap the spring force -k s alone
+    at ``limit``; add the dashpot -c v_t only while it sticks (uncapped), none while it slides.
+
+    Returns (fx, fy, fz, sx, sy, sz). Sliding resets the spring to hold the capped force (-F/k),
+    as in :func:`spring_dashpot_capped`.
+    """
+    sx += vtx * dt
+    sy += vty * dt
+    sz += vtz * dt
+    along = sx * nx + sy * ny + sz * nz
+    sx -= along * nx
+    sy -= along * ny
+    sz -= along * nz
+    fx = -stiffness * sx
+    fy = -stiffness * sy
+    fz = -stiffness * sz
+    squared = fx * fx + fy * fy + fz * fz
+    if squared > limit * limit:
+        magnitude = math.sqrt(squared)
+        scale = limit / magnitude
+        fx *= scale
+        fy *= scale
+        fz *= scale
+        if stiffness > 0.0:
+            compliance = 1.0 / stiffness
+            sx = -fx * compliance
+            sy = -fy * compliance
+            sz = -fz * compliance
+        return fx, fy, fz, sx, sy, sz
+    return fx - damping * vtx, fy - damping * vty, fz - damping * vtz, sx, sy, sz

@@ -102,6 +102,60 @@ def test_stopped_sphere_stays_at_rest_without_chatter(rolling_run):
     assert np.ptp(x[after]) < 1e-9 * RADIUS
 
 
+def epsd_after_stop(rolling):
+    """A sphere rolling at V0 on the plane with EPSD (μ_r = 0.1) and the given rolling law:
+    (t - stop time, v, ω r) every 10 steps, up to 0.4 s after the rigid-body stop time."""
+    sim, materials = plane_simulation(
+        models={"epsd": gr.ContactModel(normal="hertz", tangential="mindlin", rolling=rolling)},
+        interactions={"epsd": dict(restitution=0.5, friction=0.5, rolling_friction=MU_R)})
+    a = sim.add_particles([[0.0, 0.0, resting_height()]], RADIUS, materials["epsd"],
+                          velocity=[[V0, 0.0, 0.0]], angular_velocity=[[0.0, V0 / RADIUS, 0.0]])[0]
+    stop_time = V0 / (5.0 / 7.0 * MU_R * G)
+    samples = []
+
+    def sample(s):
+        i = s.particles.index_of(a)
+        samples.append((s.time - stop_time, s.particles.velocity[i, 0],
+                        s.particles.angular_velocity[i, 1] * RADIUS))
+
+    sim.add_callback(sample, every=10)
+    sim.run(until=stop_time + 0.4)
+    return np.array(samples)
+
+
+def undamped_rocking_speed():
+    """Speed amplitude of the undamped EPSD rocking once the sphere has stopped: the spring is
+    at its cap M_m = μ_r r m g when the sphere stops and then oscillates freely (k_r, I_r of
+    rolling_epsd) with ω amplitude M_m / √(k_r I_r), i.e. a speed r M_m / √(k_r I_r) =
+    g √(m / (2.25 × 1.4 k_n)), k_n = 2 E* √(r δ) at the resting overlap."""
+    overlap = RADIUS - resting_height()
+    normal_stiffness = 2.0 * YOUNGS / (1.0 - POISSON ** 2) * math.sqrt(RADIUS * overlap)
+    return G * math.sqrt(MASS / (2.25 * 1.4 * normal_stiffness))
+
+
+def test_epsd_with_its_default_damping_brings_a_stopped_sphere_to_rest():
+    """The default η_r = 0.3 (Ai et al. 2011): the rocking (period 2π √(I_r/k_r) ≈ 30 ms) decays
+    like exp(-η_r ω_r t), e^-19 over the 0.3 s (ten periods) allowed here; 1e-6 m/s is 3e-4 of the
+    undamped amplitude (3.3 mm/s), a margin for the slower start of the decay while the spring
+    leaves its cap (measured: ~1e-10 m/s)."""
+    t, v, spin = epsd_after_stop(gr.EPSDRolling()).T
+    assert gr.EPSDRolling().damping_ratio == 0.3
+    rest = (t > 0.3) & (t <= 0.4)
+    assert rest.sum() > 100
+    assert np.abs(v[rest]).max() < 1e-6
+    assert np.abs(spin[rest]).max() < 1e-6
+
+
+def test_undamped_epsd_keeps_rocking_at_the_spring_amplitude():
+    """η_r = 0: the known undamped behaviour, rocking at g √(m / (3.15 k_n)) (3.3 mm/s here).
+    3 %: samples every 10 steps (35 per period) see the peak within 0.4 %, and the tangential
+    and normal dashpots drain ~1 % per 0.1 s (measured)."""
+    t, v, spin = epsd_after_stop(gr.EPSDRolling(damping_ratio=0.0)).T
+    rocking = (t > 0.1) & (t <= 0.3)
+    assert np.abs(v[rocking]).max() == pytest.approx(undamped_rocking_speed(), rel=0.03)
+    assert np.abs(spin[rocking]).max() == pytest.approx(undamped_rocking_speed(), rel=0.03)
+
+
 def test_sliding_sphere_starts_rolling_at_five_sevenths_of_its_speed(rolling_run):
     v, w = rolling_run[:, 4], rolling_run[:, 5]
     # the rolling speed is reached after 2 v0 / (7 μ g) ≈ 0.1 s, the run lasts ~1 s

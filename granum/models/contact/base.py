@@ -65,6 +65,13 @@ class LawPart:
         """Distance beyond contact (m) at which this law still acts for this pair."""
         return 0.0
 
+    def lever_shortening(self) -> float:
+        """λ in the lever arm r - λ δ from each centre to the contact point (δ the overlap),
+        which the engine uses for the tangential force's torque and for the spin part of the
+        contact velocity. Read from the tangential part: 0 (the arm is the radius, Cundall &
+        Strack 1979) unless the law says otherwise (Mindlin's LIGGGHTS convention: 1/2)."""
+        return 0.0
+
     def column_name(self, prop: str) -> str:
         """The pair-table column a property lives in (standard names are shared)."""
         return prop if prop in STANDARD_PROPERTIES else f"{self.kind}.{self.name}.{prop}"
@@ -164,6 +171,9 @@ class ContactModel:
 
     def reach(self, pair: PairInput, largest_radius: float) -> float:
         return max(part.reach(pair, largest_radius) for part in self.parts())
+
+    def lever_shortening(self) -> float:
+        return 0.0 if self.tangential is None else self.tangential.lever_shortening()
 
     def history_size(self) -> int:
         return sum(len(part.history) for part in self.parts())

@@ -14,8 +14,12 @@ force (≥ 0), μ_r the interaction's ``rolling_friction``. The spring torque M_
 history: it is turned into the current contact plane each step (keeping its magnitude) and dropped
 when the contact opens.
 
-``damping_ratio`` is η_r (0 by default: no rolling dashpot); ``plastic_damping`` is Ai's f
-(0: no dashpot once the spring is fully mobilised, 1: keep it). I_r is Ai's inertia about the
+``damping_ratio`` is η_r, 0.3 by default, the value Ai et al. (2011) recommend. Without the
+dashpot (η_r = 0) a sphere that stops rolling keeps rocking on its rolling spring: the spring is
+mobilised at M_m when the sphere stops and then oscillates undamped, at an amplitude of
+r M_m/√(k_r I_r) = g √(m / (2.25 × 1.4 k_n)) on a plane (3.3 mm/s for a 5 mm glass-like bead
+with E = 10 MPa: tests/validation/test_rolling.py). ``plastic_damping`` is Ai's f (0: no dashpot
+once the spring is fully mobilised, 1: keep it). I_r is Ai's inertia about the
 contact point, (1/(I_i + m_i r_i²) + 1/(I_j + m_j r_j²))⁻¹; with only m* and R* available it
 is taken as (7/5) m* R*², exact for a sphere on a wall and a lower bound for two solid spheres
 (the same argument as for the type A cap in :mod:`.rolling_constant_torque`).
@@ -70,11 +74,12 @@ def epsd_rolling(nx, ny, nz, wx, wy, wz, overlap, normal_force, normal_stiffness
 class EPSDRolling(LawPart):
     """Elastic–plastic spring–dashpot rolling resistance (Ai et al. 2011, type C).
 
-    ``damping_ratio``: η_r in [0, 1] (fraction of the critical rolling damping);
+    ``damping_ratio``: η_r in [0, 1] (fraction of the critical rolling damping; 0.3 by default,
+    as Ai et al. 2011 recommend; 0 gives the undamped model, which rocks after stopping);
     ``plastic_damping``: Ai's f, 0 or 1 (whether the dashpot acts once the spring is mobilised).
     """
 
-    damping_ratio: float = 0.0
+    damping_ratio: float = 0.3
     plastic_damping: float = 0.0
 
     kind = "rolling"
