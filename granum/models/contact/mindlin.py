@@ -8,10 +8,11 @@ Di Renzo & Di Maio 2004, Chem. Eng. Sci. 59:525; stiffness and dashpot as in EDE
 the contact opens. The current stiffness multiplies the whole stored displacement, as in
 LIGGGHTS (not energy-consistent on unloading; Thornton et al. 2011 discuss incremental schemes).
 
-Two conventions for the rest (``convention``), which differ in three places. On a damped
-oblique impact of a sphere on a plane (R = 5 mm, E = 10 MPa, e = 0.5, μ = 0.3, v_n = 1 m/s,
-tests/validation/test_liggghts_convention.py) they give rebound spins 2–9 % and tangential
-velocities up to 2–3 % apart, most where the contact sticks for part of the impact.
+Two conventions for the rest (``convention``), which differ in three places (and a minor
+fourth). On damped oblique impacts of a soft sphere on a plane and on another sphere (R = 5 mm,
+E = 10 MPa, e = 0.5 and 0.9, μ = 0.3, v_n = 1 m/s, v_t = 0.2–4 m/s:
+tests/validation/test_liggghts_convention.py) their rebound spins differ by 1.8–13.4 % and
+their rebound tangential velocities by 0.6–4.4 %.
 
 ``"granum"`` (default), granum's own choice:
 
