@@ -631,10 +631,14 @@ _SIMULATION_FIELDS: dict[str, tuple] = {
     "expected_impact_speed": (float | None, "impact speed for the Hertz contact-time check "
                               "(m/s); null: from the fall height", {"gt": 0.0,
                                                                      "allow_inf_nan": False}),
-    "overlap_tolerance": (float, "largest overlap between particles at start, as a fraction "
-                          "of the smaller radius", {"ge": 0.0, "allow_inf_nan": False}),
+    "overlap_tolerance": (float, "largest overlap at start between particles, as a fraction "
+                          "of the smaller radius, and between a particle and a wall, as a "
+                          "fraction of its radius", {"ge": 0.0, "allow_inf_nan": False}),
     "sort_every": (int, "sort particles spatially every this many neighbour-list rebuilds "
                    "(0: never)", {"ge": 0}),
+    "escape": (Literal["remove", "stop"], "a particle leaving the domain where no outlet "
+               "takes it: remove it, count it (summary escaped, escaped_ids) and warn, or stop "
+               "the run (granum.guards)", {}),
 }
 
 

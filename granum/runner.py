@@ -283,6 +283,9 @@ class Runner:
             "particle_steps": statistics["particle_steps"],
             "particle_steps_per_second": statistics["particle_steps_per_second"],
             "neighbor_rebuilds": statistics["rebuilds"],
+            # particles that left the domain and were removed (granum.guards)
+            "escaped": statistics.get("escaped", 0),
+            "escaped_ids": statistics.get("escaped_ids", []),
             "dt": sim._dt,
             "target_step": target,
             "resumed_from_step": resumed_from,

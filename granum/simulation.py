@@ -19,6 +19,7 @@ from dataclasses import dataclass
 import numba
 import numpy as np
 
+from . import guards
 from .domain import Box
 from .errors import (
     ConfigurationError,
@@ -74,8 +75,13 @@ class Simulation:
         numbers.
     expected_impact_speed: m/s, for the Hertz contact-time check; None: √(2 g H) over the
         domain height plus the fastest initial particle.
-    overlap_tolerance: largest overlap between particles at start, as a fraction of the
-        smaller radius.
+    overlap_tolerance: largest overlap at start between particles, as a fraction of the
+        smaller radius, and between a particle and a wall, as a fraction of its radius.
+    escape: what happens to a particle whose centre leaves the domain where no outlet takes it:
+        ``"remove"`` (default) removes it, counts it in ``statistics`` (``escaped``,
+        ``escaped_ids``) and warns (:class:`granum.guards.EscapeWarning`); ``"stop"`` raises
+        :class:`SimulationError`. A particle drifting more than half its radius in one step
+        always stops the run (dt too large for its speed; see :mod:`granum.guards`).
     """
 
     def __init__(self, domain: Box, gravity=(0.0, 0.0, -9.81), dt: float | None = None,
@@ -84,7 +90,7 @@ class Simulation:
                  time_step_fraction: float = DEFAULT_RAYLEIGH_FRACTION,
                  allow_large_time_step: bool = False,
                  expected_impact_speed: float | None = None, overlap_tolerance: float = 0.01,
-                 sort_every: int = 50):
+                 sort_every: int = 50, escape: str = "remove"):
         if not isinstance(domain, Box):
             raise ConfigurationError("domain", domain, "a granum.Box")
         self.domain = domain
@@ -115,6 +121,9 @@ class Simulation:
                                                        expected_impact_speed, "m/s"))
         self.overlap_tolerance = float(overlap_tolerance)
         self.sort_every = int(sort_every)
+        if escape not in guards.ESCAPE_POLICIES:
+            raise ConfigurationError("escape", escape, "'remove' or 'stop'")
+        self.escape = escape
 
         self.materials: list[Material] = []
         self._interactions: dict[tuple[int, int], Interaction] = {}
@@ -130,7 +139,8 @@ class Simulation:
         self._wall_list = None
         self._row_capacity = 16
         self._leapfrog_started = False
-        self._stats = {"rebuilds": 0, "wall_seconds": 0.0, "particle_steps": 0}
+        self._stats = {"rebuilds": 0, "wall_seconds": 0.0, "particle_steps": 0,
+                       "escaped": 0, "escaped_ids": []}
         # factories, outlets, wall-load recording (granum.insertion, granum.walls.tables)
         self._factories, self._outlets, self._operations = [], [], []
         self._wall_record_every = None
@@ -579,6 +589,7 @@ class Simulation:
             self._wall_list = None
         self._rebuild(sort=True, carry=self._nlist is not None)
         self._check_start_overlaps()
+        self._check_start_wall_overlaps()
         if self.step == 0:
             self._compute_forces()
         else:
@@ -606,6 +617,31 @@ class Simulation:
                 f"{hits.size} particles overlap at start by more than overlap_tolerance = "
                 f"{self.overlap_tolerance} of the smaller radius, e.g. ids {int(ids[i])} and "
                 f"{int(ids[j])}; separate them or raise overlap_tolerance")
+
+    def _check_start_wall_overlaps(self):
+        """GeometryError if a particle overlaps a wall (plane, cylinder, mesh triangle) at
+        start by more than ``overlap_tolerance`` × its radius (as pairs do, with the wall
+        candidate and triangle lists of the last build). Raises only; changes nothing."""
+        if self.step > 0 or len(self.particles) == 0 or not self.walls:
+            return
+        s = self.particles
+        wall, depth = neighbor.wall_overlaps_above(
+            s.position, s.radius, self._wall_list[0], self._wall_list[1], self._wall_kind,
+            self._wall_geometry, self.overlap_tolerance)
+        if self._walls.has_mesh:
+            from .kernels.mesh import mesh_overlaps_above
+
+            tri, mesh_depth = mesh_overlaps_above(
+                s.position, s.radius, self._walls.list_start, self._walls.list_tris,
+                self._walls.tri, self._walls.tri_plane, self.overlap_tolerance)
+            deeper = mesh_depth > depth
+            wall = np.where(deeper, self._walls.tri_wall[np.maximum(tri, 0)], wall)
+            depth = np.where(deeper, mesh_depth, depth)
+        hits = np.flatnonzero(wall >= 0)
+        if hits.size:
+            i = int(hits[np.argmax(depth[hits] / s.radius[hits])])
+            raise guards.start_wall_overlap_error(self, i, int(wall[i]), float(depth[i]),
+                                                  int(hits.size))
 
     def _rebuild(self, sort: bool, carry: bool = True, old_of_new=None):
         """Rebuild the neighbour and wall lists (sorting the particles by cell if ``sort``),
@@ -677,19 +713,14 @@ class Simulation:
             *self._wall_list, self._wall_load, self._force_buffer, self._torque_buffer,
             self._wall_buffer, self._chunk_max, self._chunk_contacts, self._chunk_bad,
             *self._kernel_extras(0))
+        full = np.flatnonzero(self._chunk_bad[:, 2] >= 0)
+        if full.size:
+            raise guards.stop_error(self, codes.STATUS_MESH_FULL,
+                                    int(self._chunk_bad[full[0], 2]))
         self._publish_wall_loads()
 
     def _publish_wall_loads(self):
         self._walls.publish(self._wall_load)
-        lost = self._walls.check_lost()
-        if lost:
-            import warnings
-
-            warnings.warn(f"{lost} particle–triangle candidates found no room in the contact "
-                          "scratch (more than granum.walls.tables.MESH_CANDIDATE_CAPACITY "
-                          "triangles within reach of one particle, or more kept contacts than "
-                          "MESH_CONTACT_CAPACITY): coarsen the mesh near the particles",
-                          RuntimeWarning, stacklevel=3)
 
     # -- running ----------------------------------------------------------------------------
     def prepare(self) -> None:
@@ -751,8 +782,13 @@ class Simulation:
             self.time += steps * self._dt
             if status == codes.STATUS_REBUILD:
                 count = self._stats["rebuilds"]
-                self._rebuild(sort=self.sort_every > 0 and count % self.sort_every == 0)
+                # a particle flying off makes the lists rebuild: escapes are caught here (their
+                # removal rebuilds the lists) and at the end of the chunk
+                if not guards.handle_escapes(self):
+                    self._rebuild(sort=self.sort_every > 0 and count % self.sort_every == 0)
                 resume = True
+            elif status in (codes.STATUS_TOO_FAST, codes.STATUS_MESH_FULL):
+                raise guards.stop_error(self, status, int(particle))
             elif status == codes.STATUS_NAN:
                 i = int(particle)
                 raise SimulationError(
@@ -762,6 +798,7 @@ class Simulation:
                     f"force {s.force[i].tolist()}; check the time step and material stiffness")
             else:
                 resume = False
+        guards.handle_escapes(self)
         self._publish_wall_loads()
         return done
 

@@ -9,6 +9,8 @@ LEAPFROG = 2
 STATUS_DONE = 0
 STATUS_REBUILD = 1
 STATUS_NAN = 2
+STATUS_TOO_FAST = 3  # a particle drifted more than stepper.MAX_STEP_FRACTION of its radius
+STATUS_MESH_FULL = 4  # a particle kept more mesh contacts than its contact list holds
 
 # Wall kinds and the layout of a row of the wall geometry table.
 WALL_PLANE = 0

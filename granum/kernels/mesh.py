@@ -621,3 +621,24 @@ def pose_walls(k, pose_table, motion_table, moving, wall_kind, geometry_ref, wal
             tri[t, v, 1] = y
             tri[t, v, 2] = z
         triangle_plane(tri, t, tri_plane)
+
+
+@njit(parallel=True, cache=True)
+def mesh_overlaps_above(position, radius, row_start, tris, tri, tri_plane, tolerance):
+    """Per particle, the largest overlap (radius - distance to the triangle) with a triangle of
+    its list when it exceeds ``tolerance`` × its radius: (triangle (N,) int64, -1 if none;
+    overlap (N,))."""
+    n = row_start.shape[0] - 1
+    triangle = np.full(n, -1, dtype=np.int64)
+    depth = np.zeros(n)
+    for i in prange(n):
+        ri = radius[i]
+        limit = tolerance * ri
+        for s in range(row_start[i], row_start[i + 1]):
+            t = tris[s]
+            near, _, _, _, _, _, dist, _ = nearest_within(tri, tri_plane, t, position[i, 0],
+                                                          position[i, 1], position[i, 2], ri)
+            if near and ri - dist > limit and ri - dist > depth[i]:
+                triangle[i] = t
+                depth[i] = ri - dist
+    return triangle, depth

@@ -295,3 +295,22 @@ def carry_wall_history(old_of_new, old_row_start, old_walls, old_history, row_st
                         if history[k, h] != 0.0:
                             touching[k] = 1
                     break
+
+
+@njit(parallel=True, cache=True)
+def wall_overlaps_above(position, radius, row_start, walls, wall_kind, wall_geometry,
+                        tolerance):
+    """Per particle, the largest overlap with a listed analytic wall when it exceeds
+    ``tolerance`` × its radius: (wall (N,) int64, -1 if none; overlap (N,))."""
+    n = row_start.shape[0] - 1
+    wall = np.full(n, -1, dtype=np.int64)
+    depth = np.zeros(n)
+    for i in prange(n):
+        limit = tolerance * radius[i]
+        for k in range(row_start[i], row_start[i + 1]):
+            overlap = wall_contact(wall_kind, wall_geometry, walls[k], position[i, 0],
+                                   position[i, 1], position[i, 2], radius[i])[0]
+            if overlap > limit and overlap > depth[i]:
+                wall[i] = walls[k]
+                depth[i] = overlap
+    return wall, depth

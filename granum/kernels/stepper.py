@@ -44,8 +44,10 @@ from granum.kernels.codes import (
     LEAPFROG,
     PAIR_REACH_COLUMN,
     STATUS_DONE,
+    STATUS_MESH_FULL,
     STATUS_NAN,
     STATUS_REBUILD,
+    STATUS_TOO_FAST,
     VELOCITY_VERLET,
 )
 from granum.kernels.mesh import (
@@ -62,18 +64,31 @@ from granum.kernels.walls import wall_contact
 # mesh tuple and the motion tuple (granum.walls.tables.WallTables.mesh_arrays/motion_arrays).
 ADVANCE_EXTRAS = ("mesh", "motion")
 
+# A particle may drift at most this fraction of its radius in one step: beyond it a contact
+# can open and close between two steps unseen (a sphere meeting a wall or another sphere at
+# normal speed v overlaps by up to v dt before the first force acts), and a wall can be
+# crossed in a few steps. The check costs a few flops per particle and step, in registers.
+MAX_STEP_FRACTION = 0.5
+# Columns of ``chunk_bad`` (nchunks, 3): the first particle of each chunk whose state is not
+# finite, that drifted more than MAX_STEP_FRACTION of its radius in one step, whose mesh
+# contacts found no room in its contact list (granum.walls.tables.MESH_CONTACT_CAPACITY).
+BAD_NAN = 0
+BAD_FAST = 1
+BAD_MESH_FULL = 2
+
 
 @njit(cache=True, inline="always")
 def _move_particle(i, fx, fy, fz, tx, ty, tz, finish, start, integrator, dt, kick, position,
                    velocity, angular_velocity, force, torque, inv_mass, inv_inertia,
-                   position_at_build):
+                   position_at_build, ri):
     """Integrate particle i under its total force (fx, fy, fz) and torque (tx, ty, tz).
 
     ``finish``: the closing half kick of velocity Verlet; ``start``: the next step's kick and
     drift. Without ``start`` the totals are stored in force/torque (where the host and
     callbacks look between chunks of steps); with it they are spent and cleared for the next
     pair loop to accumulate into. Returns (squared displacement since the list was built,
-    whether the state is finite).
+    whether the state is finite, whether the drift of ``start`` exceeded MAX_STEP_FRACTION of
+    the radius ``ri``).
 
     Velocity Verlet (Eqs. 6-8) kicks by half a step on each side of the force evaluation; the two
     half kicks are rounded separately so that a run split into chunks anywhere gives the same
@@ -104,7 +119,11 @@ def _move_particle(i, fx, fy, fz, tx, ty, tz, finish, start, integrator, dt, kic
             wz += tz * ii * half
         finite = math.isfinite(px + py + pz + vx + vy + vz + wx + wy + wz + fx + fy + fz)
     moved = 0.0
+    fast = False
     if start:
+        x0 = px
+        y0 = py
+        z0 = pz
         if integrator == FORWARD_EULER:
             px += vx * dt
             py += vy * dt
@@ -128,6 +147,8 @@ def _move_particle(i, fx, fy, fz, tx, ty, tz, finish, start, integrator, dt, kic
         position[i, 0] = px
         position[i, 1] = py
         position[i, 2] = pz
+        step = (px - x0) ** 2 + (py - y0) ** 2 + (pz - z0) ** 2
+        fast = step > (MAX_STEP_FRACTION * MAX_STEP_FRACTION) * (ri * ri)
         force[i, 0] = 0.0
         force[i, 1] = 0.0
         force[i, 2] = 0.0
@@ -152,7 +173,7 @@ def _move_particle(i, fx, fy, fz, tx, ty, tz, finish, start, integrator, dt, kic
         angular_velocity[i, 0] = wx
         angular_velocity[i, 1] = wy
         angular_velocity[i, 2] = wz
-    return moved, finite
+    return moved, finite, fast
 
 
 @njit(cache=True, inline="always")
@@ -191,15 +212,16 @@ def _reduced_load(i, gravity, force, torque, mass, force_buffer, torque_buffer):
 
 @njit(parallel=True, cache=True, fastmath={"contract"})
 def _integrate(reduce, finish, start, integrator, dt, first_leapfrog_step, gravity, position,
-               velocity, angular_velocity, force, torque, mass, inv_mass, inv_inertia,
+               velocity, angular_velocity, force, torque, radius, mass, inv_mass, inv_inertia,
                position_at_build, force_buffer, torque_buffer, chunk_max, chunk_bad, subset):
     """One pass over the particles (all, or the indices in ``subset`` when it is not empty),
     fusing up to three jobs (values stay in registers between them):
 
     ``reduce``: the total load (``_reduced_load``: force/torque + the chunk buffers + m g;
     chunk 0 wrote into force itself); ``finish`` and ``start`` as in ``_move_particle``.
-    Each chunk of particles records its largest squared displacement and its first non-finite
-    particle; with a ``subset`` these are merged into the values already there (the late
+    Each chunk of particles records its largest squared displacement, its first non-finite
+    particle and its first too fast one (``chunk_bad`` columns BAD_NAN, BAD_FAST); with a
+    ``subset`` these are merged into the values already there (the late
     particles of a fused pair loop, see ``_pair_forces``).
     """
     every = subset.shape[0] == 0
@@ -209,7 +231,8 @@ def _integrate(reduce, finish, start, integrator, dt, first_leapfrog_step, gravi
     for c in prange(nchunks):
         lo = (n * c) // nchunks
         hi = (n * (c + 1)) // nchunks
-        bad = -1 if every else chunk_bad[c]
+        bad = -1 if every else chunk_bad[c, BAD_NAN]
+        too_fast = -1 if every else chunk_bad[c, BAD_FAST]
         largest = 0.0 if every else chunk_max[c]
         for q in range(lo, hi):
             i = q if every else subset[q]
@@ -223,16 +246,19 @@ def _integrate(reduce, finish, start, integrator, dt, first_leapfrog_step, gravi
                 tx = torque[i, 0]
                 ty = torque[i, 1]
                 tz = torque[i, 2]
-            moved, finite = _move_particle(i, fx, fy, fz, tx, ty, tz, finish, start,
-                                           integrator, dt, kick, position, velocity,
-                                           angular_velocity, force, torque, inv_mass,
-                                           inv_inertia, position_at_build)
+            moved, finite, fast = _move_particle(i, fx, fy, fz, tx, ty, tz, finish, start,
+                                                 integrator, dt, kick, position, velocity,
+                                                 angular_velocity, force, torque, inv_mass,
+                                                 inv_inertia, position_at_build, radius[i])
             if moved > largest:
                 largest = moved
             if not finite and (bad < 0 or i < bad):
                 bad = i
+            if fast and (too_fast < 0 or i < too_fast):
+                too_fast = i
         chunk_max[c] = largest
-        chunk_bad[c] = bad
+        chunk_bad[c, BAD_NAN] = bad
+        chunk_bad[c, BAD_FAST] = too_fast
 
 
 @njit(cache=True, inline="always")
@@ -327,6 +353,8 @@ def _pair_forces(dt, position, velocity, angular_velocity, force, torque, radius
         contacts = 0
         largest = 0.0
         bad = -1
+        too_fast = -1
+        full = -1
         for i in range(chunk_rows[c], chunk_rows[c + 1]):
             xi = position[i, 0]
             yi = position[i, 1]
@@ -419,7 +447,7 @@ def _pair_forces(dt, position, velocity, angular_velocity, force, torque, radius
                 tiy += ty
                 tiz += tz
             if has_mesh and _near_mesh(i, mesh):
-                mfx, mfy, mfz, mtx, mty, mtz, touched = _mesh_forces(
+                mfx, mfy, mfz, mtx, mty, mtz, touched, no_room = _mesh_forces(
                     i, c, dt, xi, yi, zi, ri, mi, mat_i, velocity, angular_velocity, pair_props,
                     wall_motion, wall_material, mesh, wbuf, has_reach)
                 fix += mfx
@@ -429,6 +457,8 @@ def _pair_forces(dt, position, velocity, angular_velocity, force, torque, radius
                 tiy += mty
                 tiz += mtz
                 contacts += touched
+                if no_room > 0 and full < 0:
+                    full = i
             if fuse and not late[i]:
                 fix += fbuf[i, 0] + mi * gravity[0]
                 fiy += fbuf[i, 1] + mi * gravity[1]
@@ -440,14 +470,17 @@ def _pair_forces(dt, position, velocity, angular_velocity, force, torque, radius
                     for a in range(3):
                         fbuf[i, a] = 0.0
                         tbuf[i, a] = 0.0
-                moved, finite = _move_particle(i, fix, fiy, fiz, tix, tiy, tiz, True, start,
-                                               integrator, dt, kick, position, velocity,
-                                               angular_velocity, force, torque, inv_mass,
-                                               inv_inertia, position_at_build)
+                moved, finite, fast = _move_particle(i, fix, fiy, fiz, tix, tiy, tiz, True,
+                                                     start, integrator, dt, kick, position,
+                                                     velocity, angular_velocity, force, torque,
+                                                     inv_mass, inv_inertia, position_at_build,
+                                                     ri)
                 if moved > largest:
                     largest = moved
                 if not finite and bad < 0:
                     bad = i
+                if fast and too_fast < 0:
+                    too_fast = i
             else:
                 fbuf[i, 0] += fix
                 fbuf[i, 1] += fiy
@@ -456,9 +489,11 @@ def _pair_forces(dt, position, velocity, angular_velocity, force, torque, radius
                 tbuf[i, 1] += tiy
                 tbuf[i, 2] += tiz
         chunk_contacts[c] = contacts
+        chunk_bad[c, BAD_MESH_FULL] = full
         if fuse:
             chunk_max[c] = largest
-            chunk_bad[c] = bad
+            chunk_bad[c, BAD_NAN] = bad
+            chunk_bad[c, BAD_FAST] = too_fast
 
 
 @njit(cache=True, inline="always")
@@ -475,7 +510,10 @@ def _mesh_forces(i, c, dt, xi, yi, zi, ri, mi, mat_i, velocity, angular_velocity
                  wall_motion, wall_material, mesh, wbuf, has_reach):
     """Contacts of particle i with the triangles of mesh walls (granum.kernels.mesh: one
     contact per touching feature, history carried per particle–triangle contact). Returns the
-    force and torque on i and the number of contacts.
+    force and torque on i, the number of contacts and how many kept contacts found no room in
+    i's contact list (their forces are applied, their history would be lost: the host stops).
+    The candidate scratch holds the longest triangle list (granum.walls.tables sizes it at
+    every list build), so every triangle within reach is a candidate.
 
     Most particles near a wall touch one triangle, the one they touched the step before: then
     there is nothing to match or store, and the law updates the stored history in place (the
@@ -483,7 +521,7 @@ def _mesh_forces(i, c, dt, xi, yi, zi, ri, mi, mat_i, velocity, angular_velocity
     triangles listed, 923 touch none, 2,892 keep their one contact, 70 take the general path;
     the shortcut took the mesh part of the step from ~860 to ~430 ns per listed particle."""
     (tri, tri_wall, tri_plane, row_start, tris, contact_tri, contact_normal, contact_history,
-     cand_f, cand_i, cand_h, lost) = mesh
+     cand_f, cand_i, cand_h) = mesh
     cf = cand_f[c]
     ci = cand_i[c]
     found = gather_candidates(i, xi, yi, zi, ri, mat_i, pair_props, wall_material, tri,
@@ -492,7 +530,7 @@ def _mesh_forces(i, c, dt, xi, yi, zi, ri, mi, mat_i, velocity, angular_velocity
         if contact_tri[i, 0] >= 0:
             store_contacts(i, 0, cf, ci, cand_h[c], contact_tri, contact_normal,
                            contact_history)
-        return 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0
+        return 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0, 0
     if found == 1:  # one candidate is one contact: nothing to select
         kept = 1
         ci[0, 2] = 0
@@ -531,6 +569,7 @@ def _mesh_forces(i, c, dt, xi, yi, zi, ri, mi, mat_i, velocity, angular_velocity
         tix += tx
         tiy += ty
         tiz += tz
+    dropped = 0
     if in_place:
         for a in range(3):
             contact_normal[i, 0, a] = cf[m, 1 + a]
@@ -538,9 +577,7 @@ def _mesh_forces(i, c, dt, xi, yi, zi, ri, mi, mat_i, velocity, angular_velocity
         dropped = max(found - cf.shape[0], 0)
         dropped += store_contacts(i, kept, cf, ci, history, contact_tri, contact_normal,
                                   contact_history)
-        if dropped > 0:
-            lost[c] += dropped
-    return fix, fiy, fiz, tix, tiy, tiz, contacts
+    return fix, fiy, fiz, tix, tiy, tiz, contacts, dropped
 
 
 @njit(cache=True)
@@ -575,10 +612,14 @@ def _unfolded(anchor):
 
 @njit(cache=True)
 def _first_bad(chunk_bad):
-    for c in range(chunk_bad.shape[0]):
-        if chunk_bad[c] >= 0:
-            return chunk_bad[c]
-    return -1
+    """(status, particle) of the first flagged particle: a non-finite state first, then a
+    full mesh contact list, then a too fast particle; (STATUS_DONE, -1) if none."""
+    for column, status in ((BAD_NAN, STATUS_NAN), (BAD_MESH_FULL, STATUS_MESH_FULL),
+                           (BAD_FAST, STATUS_TOO_FAST)):
+        for c in range(chunk_bad.shape[0]):
+            if chunk_bad[c, column] >= 0:
+                return status, chunk_bad[c, column]
+    return STATUS_DONE, -1
 
 
 @njit(cache=True)
@@ -598,7 +639,10 @@ def advance(n_steps, resume_after_drift, first_leapfrog_step, integrator, dt, gr
     Returns ``(steps_done, status, particle)``: status ``STATUS_DONE``; ``STATUS_REBUILD`` when
     a particle moved more than half the skin (the next step has started: positions are drifted,
     forces not yet computed; rebuild and call again with ``resume_after_drift=True``);
-    ``STATUS_NAN`` with the index of a particle whose state is not finite. ``steps_done`` counts
+    ``STATUS_NAN`` with the index of a particle whose state is not finite, ``STATUS_MESH_FULL``
+    of one whose mesh contacts found no room in its contact list, ``STATUS_TOO_FAST`` of one
+    that drifted more than MAX_STEP_FRACTION of its radius in one step (these three stop the
+    run: the host raises; ``chunk_bad`` columns). ``steps_done`` counts
     completed steps. The closing half of one step and the opening half of the next run inside
     the pair loop (``_pair_forces`` with ``fuse``), then for the ``late_list`` particles.
     """
@@ -612,10 +656,13 @@ def advance(n_steps, resume_after_drift, first_leapfrog_step, integrator, dt, gr
             moving = True
     if not resume_after_drift:
         _integrate(no, no, yes, integrator, dt, first_leapfrog_step, gravity, position,
-                   velocity, angular_velocity, force, torque, mass, inv_mass, inv_inertia,
+                   velocity, angular_velocity, force, torque, radius, mass, inv_mass, inv_inertia,
                    position_at_build, force_buffer, torque_buffer, chunk_max, chunk_bad,
                    late_list[:0])
         _pose(0, motion, moving, wall_kind, wall_geometry, wall_motion, mesh)
+        status, bad = _first_bad(chunk_bad)
+        if bad >= 0:
+            return 0, status, bad
         if chunk_max.max() > limit:
             return 0, STATUS_REBUILD, -1
     for step in range(n_steps):
@@ -630,15 +677,15 @@ def advance(n_steps, resume_after_drift, first_leapfrog_step, integrator, dt, gr
                      late, chunk_max, chunk_bad)
         if late_list.shape[0] > 0:
             _integrate(yes, yes, not last, integrator, dt, no, gravity, position,
-                       velocity, angular_velocity, force, torque, mass, inv_mass, inv_inertia,
-                       position_at_build, force_buffer, torque_buffer, chunk_max, chunk_bad,
-                       late_list)
+                       velocity, angular_velocity, force, torque, radius, mass, inv_mass,
+                       inv_inertia, position_at_build, force_buffer, torque_buffer, chunk_max,
+                       chunk_bad, late_list)
         if not last:
             _pose(step + 1, motion, moving, wall_kind, wall_geometry, wall_motion, mesh)
         _sum_wall_loads(wall_buffer, wall_load)
-        bad = _first_bad(chunk_bad)
+        status, bad = _first_bad(chunk_bad)
         if bad >= 0:
-            return step + 1, STATUS_NAN, bad
+            return step + 1, status, bad
         if not last and chunk_max.max() > limit:
             return step + 1, STATUS_REBUILD, -1
     return n_steps, STATUS_DONE, -1
@@ -663,8 +710,8 @@ def compute_forces(dt, gravity, position, velocity, angular_velocity, force, tor
                  force_buffer, torque_buffer, wall_buffer, chunk_contacts, mesh, no, no,
                  verlet, gravity, inv_mass, inv_inertia, position, late, chunk_max, chunk_bad)
     _integrate(yes, no, no, verlet, dt, no, gravity, position, velocity,
-               angular_velocity, force, torque, mass, inv_mass, inv_inertia, position, force_buffer,
-               torque_buffer, chunk_max, chunk_bad, late_list[:0])
+               angular_velocity, force, torque, radius, mass, inv_mass, inv_inertia, position,
+               force_buffer, torque_buffer, chunk_max, chunk_bad, late_list[:0])
     _sum_wall_loads(wall_buffer, wall_load)
 
 
@@ -673,4 +720,4 @@ def allocate_buffers(n_particles: int, n_walls: int, nchunks: int):
     extra = max(nchunks - 1, 0)  # chunk 0 accumulates into the force and torque arrays
     return (np.zeros((extra, n_particles, 3)), np.zeros((extra, n_particles, 3)),
             np.zeros((nchunks, max(n_walls, 0), 6)), np.zeros(nchunks),
-            np.zeros(nchunks, dtype=np.int64), np.full(nchunks, -1, dtype=np.int64))
+            np.zeros(nchunks, dtype=np.int64), np.full((nchunks, 3), -1, dtype=np.int64))

@@ -26,10 +26,25 @@ from ..kernels import mesh as mesh_kernels
 from ..kernels.codes import WALL_CYLINDER, WALL_GEOMETRY_WIDTH, WALL_MESH, WALL_MOTION_WIDTH
 from .motion import make_motion
 
-MESH_CONTACT_CAPACITY = 6  # contacts a particle keeps with mesh features (history slots)
-MESH_CANDIDATE_CAPACITY = 32  # candidate triangles per particle and step
+# Contacts a particle keeps with mesh features (history slots). A particle that keeps more
+# stops the run (granum.kernels.codes.STATUS_MESH_FULL) naming this constant; at most 62 (the
+# history matching marks used slots in one 64-bit word, granum.kernels.mesh.match_history).
+MESH_CONTACT_CAPACITY = 6
+# Least room of the per-chunk candidate scratch; it grows at every list build to the longest
+# per-particle triangle list, so every triangle within reach of a particle is a candidate.
+MESH_CANDIDATE_CAPACITY = 32
 MAX_MESH_CELLS = 2_000_000
 DEFAULT_MAX_STEP_FRACTION = 0.05
+
+
+def contact_capacity() -> int:
+    """MESH_CONTACT_CAPACITY, checked (read when the tables are built, so a user may raise it
+    before preparing a simulation)."""
+    capacity = MESH_CONTACT_CAPACITY
+    if int(capacity) != capacity or not 1 <= capacity <= 62:
+        raise ConfigurationError("granum.walls.tables.MESH_CONTACT_CAPACITY", capacity,
+                                 "a whole number in [1, 62]")
+    return int(capacity)
 
 
 class WallTables:
@@ -102,15 +117,11 @@ class WallTables:
             self.contact_normal = previous.contact_normal
             self.contact_history = previous.contact_history
         else:
-            self.contact_tri = np.full((n_particles, MESH_CONTACT_CAPACITY), -1,
-                                       dtype=np.int64)
-            self.contact_normal = np.zeros((n_particles, MESH_CONTACT_CAPACITY, 3))
-            self.contact_history = np.zeros((n_particles, MESH_CONTACT_CAPACITY, self.slots))
-        self.cand_f = np.zeros((nchunks, MESH_CANDIDATE_CAPACITY, mesh_kernels.CANDIDATE_WIDTH))
-        self.cand_i = np.zeros((nchunks, MESH_CANDIDATE_CAPACITY, 4), dtype=np.int64)
-        self.cand_h = np.zeros((nchunks, MESH_CANDIDATE_CAPACITY, self.slots))
-        self.lost = np.zeros(nchunks, dtype=np.int64)
-        self.lost_total = 0
+            capacity = contact_capacity()
+            self.contact_tri = np.full((n_particles, capacity), -1, dtype=np.int64)
+            self.contact_normal = np.zeros((n_particles, capacity, 3))
+            self.contact_history = np.zeros((n_particles, capacity, self.slots))
+        self._size_candidates(MESH_CANDIDATE_CAPACITY)
         self.grid_f = np.array([0.0, 0.0, 0.0, 1.0])
         self.grid_i = np.ones(3, dtype=np.int64)
         self.cell_start = np.zeros(2, dtype=np.int64)
@@ -144,9 +155,27 @@ class WallTables:
 
     def mesh_arrays(self) -> tuple:
         """The mesh tuple the stepper takes."""
+        if self._candidates_for is not self.list_start:  # lists replaced (build, restore)
+            self._fit_candidates()
         return (self.tri, self.tri_wall, self.tri_plane, self.list_start, self.list_tris,
                 self.contact_tri, self.contact_normal, self.contact_history, self.cand_f,
-                self.cand_i, self.cand_h, self.lost)
+                self.cand_i, self.cand_h)
+
+    def _size_candidates(self, capacity: int) -> None:
+        self.cand_f = np.zeros((self.nchunks, capacity, mesh_kernels.CANDIDATE_WIDTH))
+        self.cand_i = np.zeros((self.nchunks, capacity, 4), dtype=np.int64)
+        self.cand_h = np.zeros((self.nchunks, capacity, self.slots))
+        self._candidates_for = None
+
+    def _fit_candidates(self) -> None:
+        """Grow the candidate scratch to the longest triangle list: a particle's candidates
+        are triangles of its own list, so none can then be left out (the kernel ranks and
+        selects among all of them; a scratch of fixed room kept the first ones by triangle
+        number, not the nearest)."""
+        longest = int(np.diff(self.list_start).max()) if self.list_start.shape[0] > 1 else 0
+        if longest > self.cand_f.shape[1]:
+            self._size_candidates(max(longest, 2 * self.cand_f.shape[1]))
+        self._candidates_for = self.list_start
 
     def update_planes(self) -> None:
         """Recompute the triangles' planes after ``tri`` was changed on the host (the kernel
@@ -327,20 +356,14 @@ class WallTables:
             return
         valid = (old_of_new >= 0) & (old_of_new < self.contact_tri.shape[0])
         source = old_of_new[valid]
-        tri = np.full((n, MESH_CONTACT_CAPACITY), -1, dtype=np.int64)
-        normal = np.zeros((n, MESH_CONTACT_CAPACITY, 3))
-        history = np.zeros((n, MESH_CONTACT_CAPACITY, self.slots))
+        capacity = self.contact_tri.shape[1]
+        tri = np.full((n, capacity), -1, dtype=np.int64)
+        normal = np.zeros((n, capacity, 3))
+        history = np.zeros((n, capacity, self.slots))
         tri[valid] = self.contact_tri[source]
         normal[valid] = self.contact_normal[source]
         history[valid] = self.contact_history[source]
         self.contact_tri, self.contact_normal, self.contact_history = tri, normal, history
-
-    def check_lost(self) -> int:
-        """Candidates dropped for lack of scratch room since the last call (normally 0)."""
-        lost = int(self.lost.sum())
-        self.lost[:] = 0
-        self.lost_total += lost
-        return lost
 
     # -- loads ------------------------------------------------------------------------------
     def publish(self, load: np.ndarray) -> None:

@@ -61,6 +61,50 @@ def test_drop_on_triangles_rebounds_as_on_a_plane(plane_drop, xy):
     assert peak == pytest.approx(plane_drop[1], rel=1e-9)
 
 
+
+def _fast_drop(kind):
+    """A 3 mm sphere at 5 m/s onto the floor (no gravity), face-centred off the mesh's vertices.
+    The 100 × 100 plate has 0.8 mm squares: at the peak overlap (~0.6 mm) about 90 triangles lie
+    within one radius of the centre, far more than the 32 the candidate scratch used to hold."""
+    r = 3e-3
+    sim, glass = _sim(dt=2e-7, gravity=(0, 0, 0))
+    if kind == "plane":
+        sim.add_wall(gr.PlaneWall((0, 0, 0), (0, 0, 1), glass))
+    else:
+        sim.add_wall(gr.MeshWall(gr.parts.plate((-0.04, -0.04, 0), (0.08, 0, 0), (0, 0.08, 0),
+                                                (100, 100)), glass))
+    sim.add_particles([[1.3e-4, 2.1e-4, 1.05 * r]], r, glass, velocity=[[0, 0, -5.0]])
+    peak = [0.0]
+    sim.add_callback(lambda s: peak.__setitem__(0, max(peak[0], -s.walls[0].force[2])), every=1)
+    sim.run(steps=4000)  # contact time ~0.5 ms: 0.8 ms covers the whole rebound
+    return sim, sim.particles.velocity[0].copy(), peak[0]
+
+
+@needs_mesh_kernel
+def test_fast_drop_on_a_finely_divided_plate_rebounds_as_on_a_plane():
+    """Issue #17 item 2: with more triangles in reach than the scratch held, the first 32 by
+    triangle number were kept, not the nearest: the rebound got a sideways velocity and a peak
+    force 26 % too high, silently. The scratch now grows to the longest triangle list."""
+    _, v_plane, peak_plane = _fast_drop("plane")
+    sim, v_mesh, peak_mesh = _fast_drop("mesh")
+    assert v_plane[2] > 2.0  # it rebounded (restitution 0.5 of 5 m/s)
+    # a flat surface of triangles gives the analytic plane's overlap and normal at every step
+    # (one contact per feature), so the same law sees the same numbers: round-off only
+    assert np.abs(v_mesh[:2]).max() < 1e-12 * 5.0
+    assert v_mesh[2] == pytest.approx(v_plane[2], rel=1e-9)
+    assert peak_mesh == pytest.approx(peak_plane, rel=1e-9)
+    assert sim._walls.cand_f.shape[1] > 32  # the case does overflow the former scratch
+    # and the plane's peak is the Hertz impact's: F = 4/3 E* √R δ^1.5 at the largest overlap,
+    # δ_max = (15 m v² / (16 E* √R))^0.4 for an elastic impact (Johnson 1985, §11.4); the
+    # dashpot of e = 0.5 lowers and advances the peak: it lies below the elastic one, above
+    # half of it
+    e_star = 1e7 / (2 * (1 - 0.3 ** 2))
+    m = 2500.0 * 4 / 3 * np.pi * 3e-3 ** 3
+    delta = (15 * m * 25.0 / (16 * e_star * np.sqrt(3e-3))) ** 0.4
+    elastic = 4 / 3 * e_star * np.sqrt(3e-3) * delta ** 1.5
+    assert 0.5 * elastic < peak_plane < elastic
+
+
 def _roll(kind):
     sim, glass = _sim(dt=2e-6)
     sim.add_wall(_floor(kind, glass))
