@@ -621,7 +621,9 @@ class Simulation:
     def _check_start_wall_overlaps(self):
         """GeometryError if a particle overlaps a wall (plane, cylinder, mesh triangle) at
         start by more than ``overlap_tolerance`` × its radius (as pairs do, with the wall
-        candidate and triangle lists of the last build). Raises only; changes nothing."""
+        candidate and triangle lists of the last build). Frozen particles (zero inverse mass:
+        glued to a base) are not checked: they cannot be thrown out. Raises only; changes
+        nothing."""
         if self.step > 0 or len(self.particles) == 0 or not self.walls:
             return
         s = self.particles
@@ -637,7 +639,7 @@ class Simulation:
             deeper = mesh_depth > depth
             wall = np.where(deeper, self._walls.tri_wall[np.maximum(tri, 0)], wall)
             depth = np.where(deeper, mesh_depth, depth)
-        hits = np.flatnonzero(wall >= 0)
+        hits = np.flatnonzero((wall >= 0) & (s.inv_mass > 0.0))
         if hits.size:
             i = int(hits[np.argmax(depth[hits] / s.radius[hits])])
             raise guards.start_wall_overlap_error(self, i, int(wall[i]), float(depth[i]),

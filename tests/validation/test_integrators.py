@@ -44,7 +44,10 @@ def oscillate(integrator, omega_dt):
                             tangential=gr.LinearTangential())
     sim = gr.Simulation(domain=gr.Box((-0.05, -0.05, -0.05), (0.05, 0.05, 0.05)),
                         gravity=(0.0, 0.0, 0.0), dt=dt, integrator=integrator, contact=model,
-                        threads=1, allow_large_time_step=True)
+                        threads=1, allow_large_time_step=True,
+                        # both contacts start pre-compressed, one by (PRELOAD + AMPLITUDE) / R
+                        # = 1.5 % of the radius: allowed on purpose
+                        overlap_tolerance=2.0 * (PRELOAD + AMPLITUDE) / RADIUS)
     sim.set_interaction(MATERIAL, RIGID, restitution=1.0, friction=0.0)
     gap = RADIUS - PRELOAD
     axis = to_engine([0.0, 0.0, 1.0])  # the oscillation axis, turned off the coordinate axes

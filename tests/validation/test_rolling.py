@@ -36,7 +36,9 @@ def resting_height():
 
 
 def plane_simulation(gravity=(0.0, 0.0, -G), **slots):
-    sim, materials = simulation(gr.Box((-0.1, -0.1, -0.05), (0.5, 0.1, 0.05)), gravity=gravity,
+    # long enough in x for the sphere without rolling resistance, which rolls on at ~0.7 m/s
+    # for the whole run (it left a 0.5 m box unnoticed before escapes were counted)
+    sim, materials = simulation(gr.Box((-0.1, -0.1, -0.05), (1.0, 0.1, 0.05)), gravity=gravity,
                                 materials={slot: gr.Material(slot, DENSITY, YOUNGS, POISSON)
                                            for slot in ("type_a", "epsd")}, **slots)
     sim.add_wall(gr.PlaneWall((0.0, 0.0, 0.0), (0.0, 0.0, 1.0), FLOOR))
