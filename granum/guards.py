@@ -41,7 +41,7 @@ import numpy as np
 
 from .errors import GeometryError, SimulationError
 from .kernels import codes
-from .kernels.stepper import MAX_STEP_FRACTION
+from .kernels.stepper import BAD_MESH_FULL, MAX_STEP_FRACTION
 
 ESCAPE_POLICIES = ("remove", "stop")
 _KIND_NAMES = {codes.WALL_PLANE: "plane", codes.WALL_CYLINDER: "cylinder",
@@ -88,11 +88,7 @@ def stop_error(simulation, status: int, i: int) -> SimulationError:
         fast = np.concatenate([[i], fast])
     v = float(speed[i])
     r = float(s.radius[i])
-    try:
-        rayleigh = simulation.rayleigh_time_step()
-        ratio = f" ({dt / rayleigh:.3g} × the Rayleigh time step)"
-    except Exception:  # noqa: BLE001 — only decorates the message
-        ratio = ""
+    ratio = f" ({dt / simulation.rayleigh_time_step():.3g} × the Rayleigh time step)"
     return SimulationError(
         f"{len(fast)} particle(s) move more than {MAX_STEP_FRACTION} × their radius in one step "
         f"{where}, ids {_ids(simulation, fast)}: id {int(s.ids[i])} at "
@@ -101,6 +97,14 @@ def stop_error(simulation, status: int, i: int) -> SimulationError:
         f"too large for this speed (contacts can be missed and walls crossed): use dt ≤ "
         f"{MAX_STEP_FRACTION * r / max(v, 1e-300):.3g} s for this speed, a dt within the "
         f"Rayleigh time step, or find what accelerated the particle")
+
+
+def check_start_forces(simulation) -> None:
+    """Raise if the force evaluation at start flagged a full mesh contact list."""
+    flagged = simulation._chunk_bad[:, BAD_MESH_FULL]
+    first = np.flatnonzero(flagged >= 0)
+    if first.size:
+        raise stop_error(simulation, codes.STATUS_MESH_FULL, int(flagged[first[0]]))
 
 
 def escaped(simulation) -> np.ndarray:

@@ -715,10 +715,7 @@ class Simulation:
             *self._wall_list, self._wall_load, self._force_buffer, self._torque_buffer,
             self._wall_buffer, self._chunk_max, self._chunk_contacts, self._chunk_bad,
             *self._kernel_extras(0))
-        full = np.flatnonzero(self._chunk_bad[:, 2] >= 0)
-        if full.size:
-            raise guards.stop_error(self, codes.STATUS_MESH_FULL,
-                                    int(self._chunk_bad[full[0], 2]))
+        guards.check_start_forces(self)
         self._publish_wall_loads()
 
     def _publish_wall_loads(self):

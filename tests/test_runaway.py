@@ -135,3 +135,12 @@ def test_full_mesh_contact_list_stops_the_run(monkeypatch):
     sim.add_particles([[-0.01 + 0.999 * R, 0.0, 0.999 * R]], R, glass)
     with pytest.raises(SimulationError, match="MESH_CONTACT_CAPACITY = 1"):
         sim.run(steps=10)
+
+
+def test_run_goes_on_after_its_last_particle_escaped():
+    sim, glass = _sim(gravity=(0, 0, 0))
+    sim.add_particles([[0.0195, 0, 0.02]], R, glass, velocity=[[1.0, 0, 0]])
+    with pytest.warns(EscapeWarning, match="side of the domain no wall closes"):
+        sim.run(steps=2000)  # out after ~500 steps (0.5 mm at 1 m/s, dt ≈ 17 µs: ~30 steps)
+    assert sim.step == 2000 and len(sim.particles) == 0
+    assert sim.statistics["escaped"] == 1
