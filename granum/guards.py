@@ -88,15 +88,17 @@ def stop_error(simulation, status: int, i: int) -> SimulationError:
         fast = np.concatenate([[i], fast])
     v = float(speed[i])
     r = float(s.radius[i])
-    ratio = f" ({dt / simulation.rayleigh_time_step():.3g} × the Rayleigh time step)"
+    over = dt / simulation.rayleigh_time_step()
+    ratio = f" ({over:.3g} × the Rayleigh time step)"
+    rayleigh = ", a dt within the Rayleigh time step" if over > 1.0 else ""
     return SimulationError(
         f"{len(fast)} particle(s) move more than {MAX_STEP_FRACTION} × their radius in one step "
         f"{where}, ids {_ids(simulation, fast)}: id {int(s.ids[i])} at "
         f"{s.position[i].tolist()} moves at {v:.4g} m/s, |v| dt = {v * dt:.3g} m against "
         f"{MAX_STEP_FRACTION} × r = {MAX_STEP_FRACTION * r:.3g} m; dt = {dt:.3g} s{ratio} is "
         f"too large for this speed (contacts can be missed and walls crossed): use dt ≤ "
-        f"{MAX_STEP_FRACTION * r / max(v, 1e-300):.3g} s for this speed, a dt within the "
-        f"Rayleigh time step, or find what accelerated the particle")
+        f"{MAX_STEP_FRACTION * r / max(v, 1e-300):.3g} s for this speed{rayleigh}, or find "
+        f"what accelerated the particle")
 
 
 def check_start_forces(simulation) -> None:
