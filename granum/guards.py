@@ -73,15 +73,14 @@ def stop_error(simulation, status: int, i: int) -> SimulationError:
     dt = simulation._dt
     where = f"at step {simulation.step} (t = {simulation.time:.6g} s)"
     if status == codes.STATUS_MESH_FULL:
-        from .walls import tables
-
+        capacity = simulation._walls.contact_tri.shape[1]
         return SimulationError(
-            f"particle id {int(s.ids[i])} {where} touches more mesh features than its contact "
-            f"list holds (granum.walls.tables.MESH_CONTACT_CAPACITY = "
-            f"{simulation._walls.contact_tri.shape[1]}): their tangential history would be "
-            f"lost; raise granum.walls.tables.MESH_CONTACT_CAPACITY (≤ 62) before preparing "
-            f"the simulation, or coarsen the mesh near position {s.position[i].tolist()} "
-            f"(now {tables.MESH_CONTACT_CAPACITY})")
+            f"particle id {int(s.ids[i])} {where} at {s.position[i].tolist()} touches "
+            f"{_mesh_contact_count(simulation, i)} mesh features, and its contact list holds "
+            f"{capacity} (granum.walls.tables.MESH_CONTACT_CAPACITY = {capacity}): the "
+            f"tangential history of the others would be lost; raise "
+            f"granum.walls.tables.MESH_CONTACT_CAPACITY (≤ 62) before preparing the "
+            f"simulation, or coarsen the mesh there")
     speed = np.linalg.norm(s.velocity, axis=1)
     fast = np.flatnonzero(speed * dt > MAX_STEP_FRACTION * s.radius)
     if i not in fast:
@@ -99,6 +98,23 @@ def stop_error(simulation, status: int, i: int) -> SimulationError:
         f"too large for this speed (contacts can be missed and walls crossed): use dt ≤ "
         f"{MAX_STEP_FRACTION * r / max(v, 1e-300):.3g} s for this speed{rayleigh}, or find "
         f"what accelerated the particle")
+
+
+def _mesh_contact_count(simulation, i: int) -> int:
+    """Mesh contacts particle slot i keeps now (the kernel's own gather and selection, on
+    scratch of its own: nothing of the simulation changes)."""
+    from .kernels.mesh import CANDIDATE_WIDTH, mesh_contacts
+
+    t = simulation._walls
+    s = simulation.particles
+    room = max(int(t.list_start[i + 1] - t.list_start[i]), 1)
+    kept, _ = mesh_contacts(
+        s.position[i, 0], s.position[i, 1], s.position[i, 2], s.radius[i], s.material[i], i,
+        simulation._pair_table, t.material, t.tri, t.tri_plane, t.tri_wall, t.list_start,
+        t.list_tris, t.contact_tri, t.contact_normal, t.contact_history,
+        np.zeros((room, CANDIDATE_WIDTH)), np.zeros((room, 4), dtype=np.int64),
+        np.zeros((room, t.slots)))
+    return int(kept)
 
 
 def check_start_forces(simulation) -> None:

@@ -125,16 +125,21 @@ def test_wall_overlap_within_tolerance_is_accepted():
 @needs_mesh_kernel
 def test_full_mesh_contact_list_stops_the_run(monkeypatch):
     """A sphere in the corner of a box touches the floor and a side: two contacts. With room
-    for one, the second's history would be lost: the run stops, naming the capacity."""
+    for one, the second's history would be lost: the run stops, naming the count and the
+    capacity, during the run (the next test: at start)."""
     from granum.walls import tables
 
     monkeypatch.setattr(tables, "MESH_CONTACT_CAPACITY", 1)
     sim, glass = _sim(dt=1e-6)
     sim.add_wall(gr.MeshWall(gr.parts.box((-0.01, -0.01, 0), (0.01, 0.01, 0.02),
                                           open_top=True), glass))
-    sim.add_particles([[-0.01 + 0.999 * R, 0.0, 0.999 * R]], R, glass)
-    with pytest.raises(SimulationError, match="MESH_CONTACT_CAPACITY = 1"):
-        sim.run(steps=10)
+    # touching the side (one contact), falling 0.2 mm onto the floor: the second contact
+    # comes during the run (~400 steps)
+    sim.add_particles([[-0.01 + 0.999 * R, 0.0, 1.2 * R]], R, glass, velocity=[[0, 0, -0.5]])
+    with pytest.raises(SimulationError, match=r"touches 2 mesh features, and its contact "
+                                              r"list holds 1 .*MESH_CONTACT_CAPACITY = 1"):
+        sim.run(steps=2000)
+    assert 300 < sim.step < 500
 
 
 def test_run_goes_on_after_its_last_particle_escaped():
@@ -144,3 +149,16 @@ def test_run_goes_on_after_its_last_particle_escaped():
         sim.run(steps=2000)  # out after ~500 steps (0.5 mm at 1 m/s, dt ≈ 17 µs: ~30 steps)
     assert sim.step == 2000 and len(sim.particles) == 0
     assert sim.statistics["escaped"] == 1
+
+
+@needs_mesh_kernel
+def test_full_mesh_contact_list_at_start_stops_before_the_first_step(monkeypatch):
+    from granum.walls import tables
+
+    monkeypatch.setattr(tables, "MESH_CONTACT_CAPACITY", 1)
+    sim, glass = _sim(dt=1e-6)
+    sim.add_wall(gr.MeshWall(gr.parts.box((-0.01, -0.01, 0), (0.01, 0.01, 0.02),
+                                          open_top=True), glass))
+    sim.add_particles([[-0.01 + 0.999 * R, 0.0, 0.999 * R]], R, glass)
+    with pytest.raises(SimulationError, match="touches 2 mesh features"):
+        sim.prepare()
