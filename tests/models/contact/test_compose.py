@@ -45,8 +45,9 @@ def test_law_from_mapping_and_bad_parameters():
 
 def test_two_materials_with_different_models_in_one_run(glass, steel):
     """Per-pair models: glass–glass linear frictionless, glass–steel Hertz–Mindlin."""
+    # both spheres start pressed 0.1 mm (10 % of their radius) into the floor, on purpose
     sim = gr.Simulation(domain=gr.Box((0, 0, 0), (0.02, 0.02, 0.02)), gravity=(0, 0, 0),
-                        dt=1e-6)
+                        dt=1e-6, overlap_tolerance=0.2)
     sim.set_interaction(glass, glass, restitution=1.0,
                         contact=gr.ContactModel(normal=gr.Linear(stiffness=1e3), tangential=None))
     sim.set_interaction(glass, steel, restitution=1.0)
