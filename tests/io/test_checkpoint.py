@@ -172,6 +172,9 @@ def _bed(walls, half_width=0.01, bottom=0.0098, velocity=(0.0, 0.0, -2.0)) -> di
     case = {
         "domain": {"lower": [-0.03, -0.03, 0.0], "upper": [0.03, 0.03, 0.06]},
         "seed": 3, "threads": 1, "dt": 1e-5, "sort_every": 2,
+        # the jittered lattice presses a few beads up to 5 % of a radius into the side walls at
+        # start: contacts from the first step are what this restart test wants to carry over
+        "overlap_tolerance": 0.05,
         "materials": [
             {"name": "glass", "density": 2500, "youngs_modulus": 1e7, "poisson_ratio": 0.3},
             {"name": "steel", "density": 7850, "youngs_modulus": 2e11, "poisson_ratio": 0.3}],
