@@ -53,11 +53,12 @@ class EscapeWarning(RuntimeWarning):
 
 
 def wall_name(simulation, w: int) -> str:
-    """``walls[w] (kind 'label')``, as errors name a wall."""
+    """``walls[i] (kind 'label')``, as errors name a wall: its case-file entry
+    (:meth:`granum.walls.base.Wall.key`) and kind."""
     wall = simulation.walls[w]
     kind = _KIND_NAMES.get(int(wall.kind), type(wall).__name__)
     label = getattr(wall, "label", None) or getattr(wall, "name", "")
-    return f"walls[{w}] ({kind}{' ' + repr(label) if label and label != kind else ''})"
+    return f"{wall.key(w)} ({kind}{' ' + repr(label) if label and label != kind else ''})"
 
 
 def _ids(simulation, indices, most: int = 10) -> str:
