@@ -7,6 +7,11 @@ Here: a frictionless linear spring of stiffness ``props[2]`` (N/m), no damping.
 
 from numba import njit
 
+# Whether some pair shortens its lever arm (r - λ δ, ``PAIR_LEVER_COLUMN``): the composed module
+# sets this from the chosen models, so the default laws (λ = 0) compile without the per-contact
+# table read; the stand-in template keeps the general path.
+SHORTENED_LEVER = True
+
 
 @njit(cache=True)
 def contact_force(props, mi, mj, history, k, overlap, nx, ny, nz, vx, vy, vz, wx, wy, wz,

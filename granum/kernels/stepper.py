@@ -30,7 +30,8 @@ alike in both places and a run split into chunks gives the same numbers as one r
 other fast-math liberty is taken, so NaN checks stay meaningful and results stay deterministic
 for a given machine.
 
-The contact lever arm is r - λ δ, λ from the pair table (``PAIR_LEVER_COLUMN``): 0 by default,
+The contact lever arm is r - λ δ, λ from the pair table (``PAIR_LEVER_COLUMN``; read only when
+the composed module's ``SHORTENED_LEVER`` says some pair needs it): 0 by default,
 the particle radius (Cundall & Strack 1979), as in the analytic rigid-body results of Chung & Ooi
 (2011) that the validation tests compare against; 1/2 in LIGGGHTS' convention (its
 surface_model_default.h, SurfaceModel<SURFACE_DEFAULT>::surfacesIntersect, uses r - δ/2 for
@@ -61,7 +62,10 @@ from granum.kernels.mesh import (
     select_contacts,
     store_contacts,
 )
-from granum.kernels.placeholder_contact import contact_force  # granum:contact-import
+from granum.kernels.placeholder_contact import (  # granum:contact-import
+    SHORTENED_LEVER,  # granum:contact-import
+    contact_force,  # granum:contact-import
+)  # granum:contact-import
 from granum.kernels.walls import wall_contact
 
 # Trailing arguments of ``advance`` and ``compute_forces`` beyond the analytic-wall ones: the
@@ -285,7 +289,9 @@ def _wall_contact_load(i, w, mat_i, mat_w, overlap, nx, ny, nz, px, py, pz, ri, 
 
     The wall's velocity at p is v_w + ω_w × (p - centre); a wall has infinite mass and radius,
     so m* = m_i and R* = r_i."""
-    li = ri - pair_props[mat_i, mat_w, PAIR_LEVER_COLUMN] * overlap
+    li = ri
+    if SHORTENED_LEVER:  # a compile-time constant of the composed module
+        li = ri - pair_props[mat_i, mat_w, PAIR_LEVER_COLUMN] * overlap
     ox = px - wall_motion[w, 6]
     oy = py - wall_motion[w, 7]
     oz = pz - wall_motion[w, 8]
@@ -396,9 +402,12 @@ def _pair_forces(dt, position, velocity, angular_velocity, force, torque, radius
                 overlap = ri + rj - dist
                 # lever arms l = r - λ δ (see the module docstring); velocity of i relative to j
                 # at the contact point: v_i - v_j + (l_i w_i + l_j w_j) x n
-                lever = pair_props[mat_i, mat_j, PAIR_LEVER_COLUMN] * overlap
-                li = ri - lever
-                lj = rj - lever
+                li = ri
+                lj = rj
+                if SHORTENED_LEVER:  # a compile-time constant of the composed module
+                    lever = pair_props[mat_i, mat_j, PAIR_LEVER_COLUMN] * overlap
+                    li = ri - lever
+                    lj = rj - lever
                 sx = li * angular_velocity[i, 0] + lj * angular_velocity[j, 0]
                 sy = li * angular_velocity[i, 1] + lj * angular_velocity[j, 1]
                 sz = li * angular_velocity[i, 2] + lj * angular_velocity[j, 2]

@@ -141,6 +141,10 @@ def generate_source(models: list[ContactModel], layout: Layout) -> str:
         out.append("    return 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0")
     out.append("")
     out.append("")
+    # the stepper reads the lever column (r - λ δ) only if some model shortens its lever
+    shortened = any(model.lever_shortening() != 0.0 for model in models)
+    out.append(f"SHORTENED_LEVER = {shortened}")
+    out.append("")
     template = Path(stepper.__file__).read_text()
     template = "\n".join(line for line in template.splitlines() if _MARKER not in line)
     banner = "\n# ---- stepper template (granum/kernels/stepper.py) ----\n"
