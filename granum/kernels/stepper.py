@@ -75,28 +75,31 @@ ADVANCE_EXTRAS = ("mesh", "motion")
 # A particle may drift at most this fraction of its radius in one step: beyond it a contact
 # can open and close between two steps unseen (a sphere meeting a wall or another sphere at
 # normal speed v overlaps by up to v dt before the first force acts), and a wall can be
-# crossed in a few steps. The check costs a few flops per particle and step, in registers.
+# crossed in a few steps. Checked when the lists are about to be rebuilt (``_first_too_fast``),
+# not in every step: a drift d > f r_i in one step leaves the particle at least d - s/2 from
+# where the lists were built (it was within s/2 the step before, s the skin), which exceeds the
+# rebuild threshold s/2 whenever s < f r_min — the default skin 0.2 r_min — so such a step
+# always ends in a rebuild. With a larger skin the check waits for the rebuild that a particle
+# moving f r per step forces within s / (f r) steps.
 MAX_STEP_FRACTION = 0.5
-# Columns of ``chunk_bad`` (nchunks, 3): the first particle of each chunk whose state is not
-# finite, that drifted more than MAX_STEP_FRACTION of its radius in one step, whose mesh
-# contacts found no room in its contact list (granum.walls.tables.MESH_CONTACT_CAPACITY).
+# Columns of ``chunk_bad`` (nchunks, 2): the first particle of each chunk whose state is not
+# finite, whose mesh contacts found no room in its contact list
+# (granum.walls.tables.MESH_CONTACT_CAPACITY).
 BAD_NAN = 0
-BAD_FAST = 1
-BAD_MESH_FULL = 2
+BAD_MESH_FULL = 1
 
 
 @njit(cache=True, inline="always")
 def _move_particle(i, fx, fy, fz, tx, ty, tz, finish, start, integrator, dt, kick, position,
                    velocity, angular_velocity, force, torque, inv_mass, inv_inertia,
-                   position_at_build, ri):
+                   position_at_build):
     """Integrate particle i under its total force (fx, fy, fz) and torque (tx, ty, tz).
 
     ``finish``: the closing half kick of velocity Verlet; ``start``: the next step's kick and
     drift. Without ``start`` the totals are stored in force/torque (where the host and
     callbacks look between chunks of steps); with it they are spent and cleared for the next
     pair loop to accumulate into. Returns (squared displacement since the list was built,
-    whether the state is finite, whether the drift of ``start`` exceeded MAX_STEP_FRACTION of
-    the radius ``ri``).
+    whether the state is finite).
 
     Velocity Verlet (Eqs. 6-8) kicks by half a step on each side of the force evaluation; the two
     half kicks are rounded separately so that a run split into chunks anywhere gives the same
@@ -127,11 +130,7 @@ def _move_particle(i, fx, fy, fz, tx, ty, tz, finish, start, integrator, dt, kic
             wz += tz * ii * half
         finite = math.isfinite(px + py + pz + vx + vy + vz + wx + wy + wz + fx + fy + fz)
     moved = 0.0
-    fast = False
     if start:
-        x0 = px
-        y0 = py
-        z0 = pz
         if integrator == FORWARD_EULER:
             px += vx * dt
             py += vy * dt
@@ -155,8 +154,6 @@ def _move_particle(i, fx, fy, fz, tx, ty, tz, finish, start, integrator, dt, kic
         position[i, 0] = px
         position[i, 1] = py
         position[i, 2] = pz
-        step = (px - x0) ** 2 + (py - y0) ** 2 + (pz - z0) ** 2
-        fast = step > (MAX_STEP_FRACTION * MAX_STEP_FRACTION) * (ri * ri)
         force[i, 0] = 0.0
         force[i, 1] = 0.0
         force[i, 2] = 0.0
@@ -181,7 +178,7 @@ def _move_particle(i, fx, fy, fz, tx, ty, tz, finish, start, integrator, dt, kic
         angular_velocity[i, 0] = wx
         angular_velocity[i, 1] = wy
         angular_velocity[i, 2] = wz
-    return moved, finite, fast
+    return moved, finite
 
 
 @njit(cache=True, inline="always")
@@ -220,17 +217,16 @@ def _reduced_load(i, gravity, force, torque, mass, force_buffer, torque_buffer):
 
 @njit(parallel=True, cache=True, fastmath={"contract"})
 def _integrate(reduce, finish, start, integrator, dt, first_leapfrog_step, gravity, position,
-               velocity, angular_velocity, force, torque, radius, mass, inv_mass, inv_inertia,
+               velocity, angular_velocity, force, torque, mass, inv_mass, inv_inertia,
                position_at_build, force_buffer, torque_buffer, chunk_max, chunk_bad, subset):
     """One pass over the particles (all, or the indices in ``subset`` when it is not empty),
     fusing up to three jobs (values stay in registers between them):
 
     ``reduce``: the total load (``_reduced_load``: force/torque + the chunk buffers + m g;
     chunk 0 wrote into force itself); ``finish`` and ``start`` as in ``_move_particle``.
-    Each chunk of particles records its largest squared displacement, its first non-finite
-    particle and its first too fast one (``chunk_bad`` columns BAD_NAN, BAD_FAST); with a
-    ``subset`` these are merged into the values already there (the late
-    particles of a fused pair loop, see ``_pair_forces``).
+    Each chunk of particles records its largest squared displacement and its first non-finite
+    particle (``chunk_bad`` column BAD_NAN); with a ``subset`` these are merged into the values
+    already there (the late particles of a fused pair loop, see ``_pair_forces``).
     """
     every = subset.shape[0] == 0
     n = position.shape[0] if every else subset.shape[0]
@@ -240,7 +236,6 @@ def _integrate(reduce, finish, start, integrator, dt, first_leapfrog_step, gravi
         lo = (n * c) // nchunks
         hi = (n * (c + 1)) // nchunks
         bad = -1 if every else chunk_bad[c, BAD_NAN]
-        too_fast = -1 if every else chunk_bad[c, BAD_FAST]
         largest = 0.0 if every else chunk_max[c]
         for q in range(lo, hi):
             i = q if every else subset[q]
@@ -254,19 +249,16 @@ def _integrate(reduce, finish, start, integrator, dt, first_leapfrog_step, gravi
                 tx = torque[i, 0]
                 ty = torque[i, 1]
                 tz = torque[i, 2]
-            moved, finite, fast = _move_particle(i, fx, fy, fz, tx, ty, tz, finish, start,
-                                                 integrator, dt, kick, position, velocity,
-                                                 angular_velocity, force, torque, inv_mass,
-                                                 inv_inertia, position_at_build, radius[i])
+            moved, finite = _move_particle(i, fx, fy, fz, tx, ty, tz, finish, start,
+                                           integrator, dt, kick, position, velocity,
+                                           angular_velocity, force, torque, inv_mass,
+                                           inv_inertia, position_at_build)
             if moved > largest:
                 largest = moved
             if not finite and (bad < 0 or i < bad):
                 bad = i
-            if fast and (too_fast < 0 or i < too_fast):
-                too_fast = i
         chunk_max[c] = largest
         chunk_bad[c, BAD_NAN] = bad
-        chunk_bad[c, BAD_FAST] = too_fast
 
 
 @njit(cache=True, inline="always")
@@ -364,7 +356,6 @@ def _pair_forces(dt, position, velocity, angular_velocity, force, torque, radius
         contacts = 0
         largest = 0.0
         bad = -1
-        too_fast = -1
         full = -1
         for i in range(chunk_rows[c], chunk_rows[c + 1]):
             xi = position[i, 0]
@@ -487,17 +478,14 @@ def _pair_forces(dt, position, velocity, angular_velocity, force, torque, radius
                     for a in range(3):
                         fbuf[i, a] = 0.0
                         tbuf[i, a] = 0.0
-                moved, finite, fast = _move_particle(i, fix, fiy, fiz, tix, tiy, tiz, True,
-                                                     start, integrator, dt, kick, position,
-                                                     velocity, angular_velocity, force, torque,
-                                                     inv_mass, inv_inertia, position_at_build,
-                                                     ri)
+                moved, finite = _move_particle(i, fix, fiy, fiz, tix, tiy, tiz, True, start,
+                                               integrator, dt, kick, position, velocity,
+                                               angular_velocity, force, torque, inv_mass,
+                                               inv_inertia, position_at_build)
                 if moved > largest:
                     largest = moved
                 if not finite and bad < 0:
                     bad = i
-                if fast and too_fast < 0:
-                    too_fast = i
             else:
                 fbuf[i, 0] += fix
                 fbuf[i, 1] += fiy
@@ -510,7 +498,6 @@ def _pair_forces(dt, position, velocity, angular_velocity, force, torque, radius
         if fuse:
             chunk_max[c] = largest
             chunk_bad[c, BAD_NAN] = bad
-            chunk_bad[c, BAD_FAST] = too_fast
 
 
 @njit(cache=True, inline="always")
@@ -628,11 +615,24 @@ def _unfolded(anchor):
 
 
 @njit(cache=True)
+def _first_too_fast(velocity, radius, dt):
+    """The first particle whose last drift |v| dt exceeded MAX_STEP_FRACTION of its radius, or
+    -1. Called only when the lists are about to be rebuilt (see MAX_STEP_FRACTION); the
+    velocity is then the one the drift used (velocity Verlet, leapfrog; forward Euler has
+    already added this step's acceleration)."""
+    limit = MAX_STEP_FRACTION * MAX_STEP_FRACTION / (dt * dt)
+    for i in range(velocity.shape[0]):
+        speed = velocity[i, 0] ** 2 + velocity[i, 1] ** 2 + velocity[i, 2] ** 2
+        if speed > limit * radius[i] * radius[i]:
+            return i
+    return -1
+
+
+@njit(cache=True)
 def _first_bad(chunk_bad):
     """(status, particle) of the first flagged particle: a non-finite state first, then a
-    full mesh contact list, then a too fast particle; (STATUS_DONE, -1) if none."""
-    for column, status in ((BAD_NAN, STATUS_NAN), (BAD_MESH_FULL, STATUS_MESH_FULL),
-                           (BAD_FAST, STATUS_TOO_FAST)):
+    full mesh contact list; (STATUS_DONE, -1) if none."""
+    for column, status in ((BAD_NAN, STATUS_NAN), (BAD_MESH_FULL, STATUS_MESH_FULL)):
         for c in range(chunk_bad.shape[0]):
             if chunk_bad[c, column] >= 0:
                 return status, chunk_bad[c, column]
@@ -673,7 +673,7 @@ def advance(n_steps, resume_after_drift, first_leapfrog_step, integrator, dt, gr
             moving = True
     if not resume_after_drift:
         _integrate(no, no, yes, integrator, dt, first_leapfrog_step, gravity, position,
-                   velocity, angular_velocity, force, torque, radius, mass, inv_mass, inv_inertia,
+                   velocity, angular_velocity, force, torque, mass, inv_mass, inv_inertia,
                    position_at_build, force_buffer, torque_buffer, chunk_max, chunk_bad,
                    late_list[:0])
         _pose(0, motion, moving, wall_kind, wall_geometry, wall_motion, mesh)
@@ -681,6 +681,9 @@ def advance(n_steps, resume_after_drift, first_leapfrog_step, integrator, dt, gr
         if bad >= 0:
             return 0, status, bad
         if chunk_max.max() > limit:
+            fast = _first_too_fast(velocity, radius, dt)
+            if fast >= 0:
+                return 0, STATUS_TOO_FAST, fast
             return 0, STATUS_REBUILD, -1
     for step in range(n_steps):
         last = step == n_steps - 1
@@ -694,9 +697,9 @@ def advance(n_steps, resume_after_drift, first_leapfrog_step, integrator, dt, gr
                      late, chunk_max, chunk_bad)
         if late_list.shape[0] > 0:
             _integrate(yes, yes, not last, integrator, dt, no, gravity, position,
-                       velocity, angular_velocity, force, torque, radius, mass, inv_mass,
-                       inv_inertia, position_at_build, force_buffer, torque_buffer, chunk_max,
-                       chunk_bad, late_list)
+                       velocity, angular_velocity, force, torque, mass, inv_mass, inv_inertia,
+                       position_at_build, force_buffer, torque_buffer, chunk_max, chunk_bad,
+                       late_list)
         if not last:
             _pose(step + 1, motion, moving, wall_kind, wall_geometry, wall_motion, mesh)
         _sum_wall_loads(wall_buffer, wall_load)
@@ -704,6 +707,9 @@ def advance(n_steps, resume_after_drift, first_leapfrog_step, integrator, dt, gr
         if bad >= 0:
             return step + 1, status, bad
         if not last and chunk_max.max() > limit:
+            fast = _first_too_fast(velocity, radius, dt)
+            if fast >= 0:
+                return step + 1, STATUS_TOO_FAST, fast
             return step + 1, STATUS_REBUILD, -1
     return n_steps, STATUS_DONE, -1
 
@@ -727,7 +733,7 @@ def compute_forces(dt, gravity, position, velocity, angular_velocity, force, tor
                  force_buffer, torque_buffer, wall_buffer, chunk_contacts, mesh, no, no,
                  verlet, gravity, inv_mass, inv_inertia, position, late, chunk_max, chunk_bad)
     _integrate(yes, no, no, verlet, dt, no, gravity, position, velocity,
-               angular_velocity, force, torque, radius, mass, inv_mass, inv_inertia, position,
+               angular_velocity, force, torque, mass, inv_mass, inv_inertia, position,
                force_buffer, torque_buffer, chunk_max, chunk_bad, late_list[:0])
     _sum_wall_loads(wall_buffer, wall_load)
 
@@ -737,4 +743,4 @@ def allocate_buffers(n_particles: int, n_walls: int, nchunks: int):
     extra = max(nchunks - 1, 0)  # chunk 0 accumulates into the force and torque arrays
     return (np.zeros((extra, n_particles, 3)), np.zeros((extra, n_particles, 3)),
             np.zeros((nchunks, max(n_walls, 0), 6)), np.zeros(nchunks),
-            np.zeros(nchunks, dtype=np.int64), np.full((nchunks, 3), -1, dtype=np.int64))
+            np.zeros(nchunks, dtype=np.int64), np.full((nchunks, 2), -1, dtype=np.int64))
