@@ -4,14 +4,17 @@ silently wrong).
 Policy
 ------
 Stop (:class:`granum.errors.SimulationError`, naming particle ids, step, time and the likely
-cause), detected in the compiled step where the values are already in registers
-(:mod:`granum.kernels.stepper`, ``chunk_bad`` columns):
+cause), detected in the compiled step (:mod:`granum.kernels.stepper`: ``chunk_bad`` columns,
+and ``_first_too_fast`` when the lists are about to be rebuilt):
 
 - a non-finite position, velocity or force (``STATUS_NAN``);
 - a particle that drifts more than ``MAX_STEP_FRACTION`` (½) of its radius in one step
   (``STATUS_TOO_FAST``): contacts can then open and close between two steps unseen and walls
   be crossed; the cause is a dt too large for the particle's speed (a dt far above the Rayleigh
-  step makes contacts explode, a particle started or thrown at hundreds of m/s outruns it);
+  step makes contacts explode, a particle started or thrown at hundreds of m/s outruns it).
+  Such a drift always triggers a neighbour-list rebuild while the skin is below half the
+  smallest radius (the default is 0.2 of it), and the check runs there, costing nothing per
+  step; with a larger skin it comes at the rebuild that the particle forces within a few steps;
 - a particle whose mesh contacts do not fit its contact list (``STATUS_MESH_FULL``,
   ``granum.walls.tables.MESH_CONTACT_CAPACITY``): their forces were applied, their history
   would be lost.

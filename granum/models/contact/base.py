@@ -34,6 +34,7 @@ the composer generates the fused kernel from these declarations.
 from __future__ import annotations
 
 import dataclasses
+import inspect
 from dataclasses import dataclass
 from typing import ClassVar
 
@@ -56,6 +57,13 @@ class LawPart:
     history: ClassVar[tuple[str, ...]] = ()
     acts_apart: ClassVar[bool] = False
     force: ClassVar[object] = None
+
+    def force_function(self):
+        """The compiled force function the composer calls for this part: the class's ``force``,
+        unless an option of the part selects another one with the same arguments (so an option
+        costs nothing per contact in the kernel that does not use it)."""
+        function = inspect.getattr_static(type(self), "force")
+        return getattr(function, "__func__", function)
 
     def pair_values(self, pair: PairInput) -> dict[str, float]:
         """Law-specific per-pair values (names in ``properties`` that are not standard)."""

@@ -70,8 +70,7 @@ def layout_for(models: list[ContactModel]) -> Layout:
 
 
 def _function_of(part):
-    function = inspect.getattr_static(type(part), "force")
-    function = getattr(function, "__func__", function)
+    function = part.force_function()
     python = getattr(function, "py_func", function)
     return python.__module__, python.__name__
 

@@ -72,19 +72,30 @@ LIGGGHTS_LEVER_SHORTENING = 0.5
 @njit(cache=True, inline="always")
 def mindlin_tangential_force(nx, ny, nz, vtx, vty, vtz, overlap, normal_force, normal_stiffness,
                              normal_damping, radius_eff, mass_eff, dt, shear_eff, friction,
-                             damping, liggghts, sx, sy, sz):
-    """``damping`` is ``hertz.damping_scale(8 G*, β)``: c_t = damping × √(m* √(R* δ));
-    ``liggghts`` is 1.0 for LIGGGHTS' convention, 0.0 for granum's (the module docstring)."""
+                             damping, sx, sy, sz):
+    """granum's convention (the module docstring). ``damping`` is
+    ``hertz.damping_scale(8 G*, β)``: c_t = damping × √(m* √(R* δ))."""
     root = math.sqrt(radius_eff * overlap)
     stiffness = 8.0 * shear_eff * root
     dashpot = damping * math.sqrt(mass_eff * root)
-    if liggghts != 0.0:
-        return spring_capped_dashpot_when_sticking(sx, sy, sz, nx, ny, nz, vtx, vty, vtz,
-                                                   stiffness, dashpot,
-                                                   friction * abs(normal_force), dt)
     sx, sy, sz = project_spring(sx, sy, sz, nx, ny, nz)
     limit = friction * max(normal_force, 0.0)
     return spring_dashpot_capped(sx, sy, sz, vtx, vty, vtz, stiffness, dashpot, limit, dt)
+
+
+@njit(cache=True, inline="always")
+def mindlin_liggghts_tangential_force(nx, ny, nz, vtx, vty, vtz, overlap, normal_force,
+                                      normal_stiffness, normal_damping, radius_eff, mass_eff,
+                                      dt, shear_eff, friction, damping, sx, sy, sz):
+    """LIGGGHTS' convention (the module docstring), same arguments and stiffness and damping as
+    :func:`mindlin_tangential_force`: the spring alone capped at μ |F_n|, the dashpot added
+    only while sticking."""
+    root = math.sqrt(radius_eff * overlap)
+    stiffness = 8.0 * shear_eff * root
+    dashpot = damping * math.sqrt(mass_eff * root)
+    return spring_capped_dashpot_when_sticking(sx, sy, sz, nx, ny, nz, vtx, vty, vtz,
+                                               stiffness, dashpot, friction * abs(normal_force),
+                                               dt)
 
 
 @register
@@ -101,7 +112,7 @@ class Mindlin(LawPart):
 
     kind = "tangential"
     name = "mindlin"
-    properties = ("shear_eff", "friction", "damping", "liggghts")
+    properties = ("shear_eff", "friction", "damping")
     history = ("spring_x", "spring_y", "spring_z")
     force = staticmethod(mindlin_tangential_force)
 
@@ -110,9 +121,14 @@ class Mindlin(LawPart):
             raise ConfigurationError("contact.tangential.convention", self.convention,
                                      f"one of: {', '.join(CONVENTIONS)}")
 
+    def force_function(self):
+        # one function per convention: the default kernel carries no branch for the other
+        if self.convention == "liggghts":
+            return mindlin_liggghts_tangential_force
+        return mindlin_tangential_force
+
     def pair_values(self, pair):
-        return {"damping": damping_scale(8.0 * pair.shear_eff, pair.damping_ratio),
-                "liggghts": 1.0 if self.convention == "liggghts" else 0.0}
+        return {"damping": damping_scale(8.0 * pair.shear_eff, pair.damping_ratio)}
 
     def lever_shortening(self) -> float:
         return LIGGGHTS_LEVER_SHORTENING if self.convention == "liggghts" else 0.0

@@ -80,7 +80,7 @@ class Driver:
 
     def __init__(self, part):
         self.part = part
-        self.function = type(part).force.py_func
+        self.function = part.force_function().py_func
         self.props = properties(part)
         self.history = [0.0] * len(part.history)
 

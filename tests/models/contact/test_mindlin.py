@@ -14,7 +14,6 @@ import pytest
 import granum as gr
 from granum import case as gc
 from granum.materials import Interaction, Material, PairInput
-from granum.models.contact.mindlin import mindlin_tangential_force
 
 from ...test_case import base_case
 
@@ -29,8 +28,8 @@ def tangential(convention, velocity, normal_force, spring=(0.0, 0.0, 0.0)):
     law = gr.Mindlin(convention=convention)
     values = law.values_for(PAIR)
     props = [values[law.column_name(p)] for p in law.properties]
-    out = mindlin_tangential_force.py_func(*N, *velocity, OVERLAP, normal_force, 0.0, 0.0,
-                                           R_EFF, M_EFF, DT, *props, *spring)
+    out = law.force_function().py_func(*N, *velocity, OVERLAP, normal_force, 0.0, 0.0,
+                                       R_EFF, M_EFF, DT, *props, *spring)
     return np.array(out[:3]), np.array(out[3:])
 
 
