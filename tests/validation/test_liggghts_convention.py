@@ -109,6 +109,9 @@ def test_granum_convention_differs_from_liggghts_as_documented(runs):
             assert v[2] == pytest.approx(v_ref[2], rel=1e-9), key
 
 
+# slow: without the lever column the composer builds a kernel of its own (~50 s to compile on
+# the 2-core development machine), only to show that the reference discriminates
+@pytest.mark.slow
 def test_each_convention_difference_is_needed(monkeypatch):
     """Without the lever arm r − δ/2 (the pair-table value the stepper reads) the LIGGGHTS
     convention no longer matches LIGGGHTS: the lever arm alone moves the rebound spin by
