@@ -192,6 +192,9 @@ FACTORY_ACROSS_PLATE = {"region": {"region": "box", "lower": [0.01, 0.01, 0.02],
                         "material": "soybean", "radius": 2e-3, "rate": 100}
 OVERLAPPING = {"type": "explicit", "position": [[0.02, 0.02, 0.02], [0.0235, 0.02, 0.02]],
                "radius": 2e-3, "material": "soybean"}
+# a 5 mm bean whose centre is 2.7 mm above the floor: 2.3 mm into it (the case)
+IN_THE_FLOOR = {"type": "explicit", "position": [[0.02, 0.02, 0.0027]], "radius": 5e-3,
+                "material": "soybean"}
 
 
 @dataclass(frozen=True)
@@ -269,6 +272,8 @@ BAD = [
         "walls[1].motion", "max_step_fraction"),
     Bad("overlapping particles", check_case(_set("particles", [OVERLAPPING])), GeometryError,
         "overlap_tolerance", "overlap at start"),
+    Bad("particle started inside a wall", check_case(_set("particles", [IN_THE_FLOOR])),
+        GeometryError, "overlap_tolerance", "overlap a wall at start"),
     Bad("factory region cutting a triangle", check_case(_both(
         _add("walls", lambda f: _mesh_wall(str(_plate_obj(f)))),
         _add("factories", FACTORY_ACROSS_PLATE))), GeometryError, "factories[0].region",
