@@ -135,13 +135,12 @@ def undamped_rocking_speed():
     return G * math.sqrt(MASS / (2.25 * 1.4 * normal_stiffness))
 
 
-def test_epsd_with_its_default_damping_brings_a_stopped_sphere_to_rest():
-    """The default η_r = 0.3 (Ai et al. 2011): the rocking (period 2π √(I_r/k_r) ≈ 30 ms) decays
+def test_epsd_with_damping_brings_a_stopped_sphere_to_rest():
+    """η_r = 0.3 (Ai et al. 2011): the rocking (period 2π √(I_r/k_r) ≈ 30 ms) decays
     like exp(-η_r ω_r t), e^-19 over the 0.3 s (ten periods) allowed here; 1e-6 m/s is 3e-4 of the
     undamped amplitude (3.3 mm/s), a margin for the slower start of the decay while the spring
     leaves its cap (measured: ~1e-10 m/s)."""
-    t, v, spin = epsd_after_stop(gr.EPSDRolling()).T
-    assert gr.EPSDRolling().damping_ratio == 0.3
+    t, v, spin = epsd_after_stop(gr.EPSDRolling(damping_ratio=0.3)).T
     rest = (t > 0.3) & (t <= 0.4)
     assert rest.sum() > 100
     assert np.abs(v[rest]).max() < 1e-6
@@ -149,10 +148,12 @@ def test_epsd_with_its_default_damping_brings_a_stopped_sphere_to_rest():
 
 
 def test_undamped_epsd_keeps_rocking_at_the_spring_amplitude():
-    """η_r = 0: the known undamped behaviour, rocking at g √(m / (3.15 k_n)) (3.3 mm/s here).
+    """η_r = 0, the default (rolling_epsd's docstring says why): the known undamped behaviour,
+    rocking at g √(m / (3.15 k_n)) (3.3 mm/s here).
     3 %: samples every 10 steps (35 per period) see the peak within 0.4 %, and the tangential
     and normal dashpots drain ~1 % per 0.1 s (measured)."""
-    t, v, spin = epsd_after_stop(gr.EPSDRolling(damping_ratio=0.0)).T
+    assert gr.EPSDRolling().damping_ratio == 0.0
+    t, v, spin = epsd_after_stop(gr.EPSDRolling()).T
     rocking = (t > 0.1) & (t <= 0.3)
     assert np.abs(v[rocking]).max() == pytest.approx(undamped_rocking_speed(), rel=0.03)
     assert np.abs(spin[rocking]).max() == pytest.approx(undamped_rocking_speed(), rel=0.03)

@@ -14,8 +14,15 @@ force (≥ 0), μ_r the interaction's ``rolling_friction``. The spring torque M_
 history: it is turned into the current contact plane each step (keeping its magnitude) and dropped
 when the contact opens.
 
-``damping_ratio`` is η_r, 0.3 by default, the value Ai et al. (2011) recommend. Without the
-dashpot (η_r = 0) a sphere that stops rolling keeps rocking on its rolling spring: the spring is
+``damping_ratio`` is η_r, 0 by default (the undamped model); Ai et al. (2011) recommend about
+0.3. The default stays 0 because the calibrated and validated cases were set up without the
+dashpot and it changes bulk results a lot: the soybean heap of examples/angle_of_repose.py stands
+at 24.0° (μ = 0.15) and 30.9° (μ = 0.6) with η_r = 0 but at 32.4° and 32.9° with η_r = 0.3 —
+the rolling dashpot, uncapped while the spring is elastic, then holds the heap on its own and
+the heap no longer follows friction (measured for issue #17; tests/validation/
+test_angle_of_repose.py). Set η_r explicitly for settling cases where resting spheres must be
+still. Without the dashpot (η_r = 0) a sphere that stops rolling keeps rocking on its rolling
+spring: the spring is
 mobilised at M_m when the sphere stops and then oscillates undamped, at an amplitude of
 r M_m/√(k_r I_r) = g √(m / (2.25 × 1.4 k_n)) on a plane (3.3 mm/s for a 5 mm glass-like bead
 with E = 10 MPa: tests/validation/test_rolling.py). ``plastic_damping`` is Ai's f (0: no dashpot
@@ -74,12 +81,13 @@ def epsd_rolling(nx, ny, nz, wx, wy, wz, overlap, normal_force, normal_stiffness
 class EPSDRolling(LawPart):
     """Elastic–plastic spring–dashpot rolling resistance (Ai et al. 2011, type C).
 
-    ``damping_ratio``: η_r in [0, 1] (fraction of the critical rolling damping; 0.3 by default,
-    as Ai et al. 2011 recommend; 0 gives the undamped model, which rocks after stopping);
+    ``damping_ratio``: η_r in [0, 1] (fraction of the critical rolling damping; 0 by default,
+    the undamped model, which rocks after stopping; Ai et al. 2011 recommend about 0.3, which
+    brings resting spheres to rest but changes bulk results: the module docstring);
     ``plastic_damping``: Ai's f, 0 or 1 (whether the dashpot acts once the spring is mobilised).
     """
 
-    damping_ratio: float = 0.3
+    damping_ratio: float = 0.0
     plastic_damping: float = 0.0
 
     kind = "rolling"
