@@ -51,20 +51,29 @@ def spring_dashpot_capped(sx, sy, sz, vtx, vty, vtz, stiffness, damping, limit, 
     fx = -stiffness * sx - damping * vtx
     fy = -stiffness * sy - damping * vty
     fz = -stiffness * sz - damping * vtz
-    squared = fx * fx + fy * fy + fz * fz
-    if squared > limit * limit:
-        magnitude = math.sqrt(squared)
-        if magnitude > 0.0:
-            scale = limit / magnitude
-            fx *= scale
-            fy *= scale
-            fz *= scale
-        if stiffness > 0.0:
-            compliance = 1.0 / stiffness
-            sx = -fx * compliance
-            sy = -fy * compliance
-            sz = -fz * compliance
+    fx, fy, fz, sx, sy, sz, _ = _coulomb_cap(fx, fy, fz, sx, sy, sz, stiffness, limit)
     return fx, fy, fz, sx, sy, sz
+
+
+@njit(cache=True, inline="always")
+def _coulomb_cap(fx, fy, fz, sx, sy, sz, stiffness, limit):
+    """Cap the trial force |F| at ``limit``; when capped (sliding) the spring is reset to hold
+    exactly the capped force (-F/k). Returns (fx, fy, fz, sx, sy, sz, sliding)."""
+    squared = fx * fx + fy * fy + fz * fz
+    if squared <= limit * limit:
+        return fx, fy, fz, sx, sy, sz, False
+    magnitude = math.sqrt(squared)
+    if magnitude > 0.0:
+        scale = limit / magnitude
+        fx *= scale
+        fy *= scale
+        fz *= scale
+    if stiffness > 0.0:
+        compliance = 1.0 / stiffness
+        sx = -fx * compliance
+        sy = -fy * compliance
+        sz = -fz * compliance
+    return fx, fy, fz, sx, sy, sz, True
 
 
 @njit(cache=True, inline="always")
@@ -85,20 +94,9 @@ def spring_capped_dashpot_when_sticking(sx, sy, sz, nx, ny, nz, vtx, vty, vtz, s
     sx -= along * nx
     sy -= along * ny
     sz -= along * nz
-    fx = -stiffness * sx
-    fy = -stiffness * sy
-    fz = -stiffness * sz
-    squared = fx * fx + fy * fy + fz * fz
-    if squared > limit * limit:
-        magnitude = math.sqrt(squared)
-        scale = limit / magnitude
-        fx *= scale
-        fy *= scale
-        fz *= scale
-        if stiffness > 0.0:
-            compliance = 1.0 / stiffness
-            sx = -fx * compliance
-            sy = -fy * compliance
-            sz = -fz * compliance
+    fx, fy, fz, sx, sy, sz, sliding = _coulomb_cap(-stiffness * sx, -stiffness * sy,
+                                                   -stiffness * sz, sx, sy, sz, stiffness,
+                                                   limit)
+    if sliding:
         return fx, fy, fz, sx, sy, sz
     return fx - damping * vtx, fy - damping * vty, fz - damping * vtz, sx, sy, sz
