@@ -5,6 +5,7 @@
     granum run CASE [--out DIR] [--threads N] [--resume | --overwrite] [--progress bar|log|none]
     granum info CASE [--threads N]
     granum check CASE
+    granum view RUN_FOLDER [--port P] [--no-browser]
 
 ``granum run`` refuses an output folder that holds an earlier run's files (a checkpoint,
 summary.json, frames, series.csv) unless given ``--resume`` (continue that run from its
@@ -61,6 +62,13 @@ def _parser() -> argparse.ArgumentParser:
     info.add_argument("--threads", type=int, help="Numba threads (overrides the case)")
     check = commands.add_parser("check", help="validate a case file without running it")
     check.add_argument("case", help="case file (YAML)")
+    view = commands.add_parser("view", help="show a run (finished or in progress) in a web "
+                                            "browser: particles, walls, time series")
+    view.add_argument("folder", metavar="RUN_FOLDER", help="a run's output folder")
+    view.add_argument("--port", type=int, default=8765,
+                      help="local port to serve on (default 8765; 0: any free port)")
+    view.add_argument("--no-browser", action="store_true",
+                      help="only print the address, do not open a browser")
     return parser
 
 
@@ -273,6 +281,18 @@ def cmd_run(args) -> int:
     return 0
 
 
+def cmd_view(args) -> int:
+    from .errors import ConfigurationError
+    from .viewer import serve
+
+    try:
+        serve(args.folder, port=args.port, open_browser=not args.no_browser)
+    except ConfigurationError as error:  # no such folder, port taken: the command line
+        _error(str(error))
+        return EXIT_INVALID
+    return 0
+
+
 def main(argv: list[str] | None = None) -> int:
     from .case import CaseError
     from .errors import GranumError
@@ -280,7 +300,7 @@ def main(argv: list[str] | None = None) -> int:
     from .runner import Interrupted
 
     args = _parser().parse_args(argv)
-    commands = {"run": cmd_run, "info": cmd_info, "check": cmd_check}
+    commands = {"run": cmd_run, "info": cmd_info, "check": cmd_check, "view": cmd_view}
     try:
         return commands[args.command](args)
     except CaseError as error:

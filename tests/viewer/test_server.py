@@ -1,0 +1,159 @@
+"""The viewer's server: what it sends is what the run's files hold, it follows a run in
+progress, and bad input is refused by name. No browser needed (see test_browser.py)."""
+
+import json
+import subprocess
+import sys
+import urllib.error
+import urllib.request
+
+import meshio
+import numpy as np
+import pytest
+
+from granum.errors import ConfigurationError
+from granum.viewer import start
+from granum.viewer.data import RunFolder, nearest
+from tests.viewer.run_folder import write_run
+
+
+def get(url):
+    with urllib.request.urlopen(url, timeout=10) as reply:
+        return reply.read(), reply.headers
+
+
+def unpack(body, arrays):
+    """Split a binary reply by the format in granum.viewer.data.pack (written again here from
+    its description, not imported, so a change of format on one side fails this test)."""
+    length = int(np.frombuffer(body[:4], "<u4")[0])
+    header = json.loads(body[4:4 + length])
+    out, offset = [], 4 + length
+    for dtype, count in arrays(header):
+        size = np.dtype(dtype).itemsize * count
+        out.append(np.frombuffer(body[offset:offset + size], dtype))
+        offset += size
+    assert offset == len(body)
+    return header, out
+
+
+@pytest.fixture()
+def served(tmp_path):
+    states = write_run(tmp_path, count=7, frames=3)
+    server, url = start(tmp_path)
+    yield tmp_path, url, states
+    server.shutdown()
+    server.server_close()
+
+
+def test_a_particle_frame_arrives_as_float32_positions_radii_and_speeds(served):
+    folder, url, states = served
+    body, headers = get(url + "api/particles?frame=2&field=velocity")
+    header, (position, radius, speed) = unpack(body, lambda h: [
+        ("<f4", 3 * h["count"]), ("<f4", h["count"]), ("<f4", h["count"])])
+    time, expected_position, expected_radius, velocity = states[2]
+    assert header["count"] == 7 and header["frame"] == 2 and header["time"] == time
+    # float32 holds 24 bits: 6e-8 relative, i.e. < 1e-8 m in this 0.1 m box
+    np.testing.assert_allclose(position.reshape(-1, 3), expected_position, rtol=0, atol=1e-8)
+    np.testing.assert_allclose(radius, expected_radius, rtol=1e-7)
+    # a vector field is sent as its magnitude (the speed), computed here from the state
+    np.testing.assert_allclose(speed, np.linalg.norm(velocity, axis=1), rtol=1e-6)
+    assert header["min"] == pytest.approx(speed.min(), rel=1e-6)
+    assert header["max"] == pytest.approx(speed.max(), rel=1e-6)
+    assert float(headers["X-Granum-Seconds"]) >= 0.0
+
+
+def test_the_walls_sent_are_the_triangles_of_the_wall_frame_file(served):
+    folder, url, states = served
+    body, _ = get(url + f"api/walls?time={states[1][0]}")
+    header, (vertices, triangles) = unpack(body, lambda h: [
+        ("<f4", 3 * h["vertices"]), ("<u4", 3 * h["triangles"])])
+    mesh = meshio.read(folder / header["file"])
+    assert header["frame"] == 1
+    # a closed box of six planes clipped to the domain: six rectangles, two triangles each
+    assert header["triangles"] == 12 == len(mesh.cells_dict["triangle"])
+    np.testing.assert_array_equal(triangles.reshape(-1, 3), mesh.cells_dict["triangle"])
+    np.testing.assert_allclose(vertices.reshape(-1, 3), mesh.points, atol=1e-8)
+
+
+def test_the_wall_frame_nearest_in_time_is_chosen():
+    assert nearest([0.0, 2.0, 4.0], 2.9) == 1
+    assert nearest([0.0, 2.0, 4.0], 3.1) == 2
+    assert nearest([0.0, 2.0, 4.0], 3.0) == 1  # a tie: the earlier frame
+    assert nearest([0.0, 2.0, 4.0], -1.0) == 0
+    assert nearest([0.0, 2.0, 4.0], 9.0) == 2
+    assert nearest([], 1.0) is None
+
+
+def test_a_run_in_progress_shows_its_new_frames(tmp_path):
+    server, url = start(tmp_path)  # nothing written yet
+    try:
+        index = json.loads(get(url + "api/index")[0])
+        assert index["frames"] == [] and index["fields"] == []
+        states = write_run(tmp_path, frames=2)
+        index = json.loads(get(url + "api/index")[0])
+        assert index["frames"] == [s[0] for s in states]
+        assert {f["name"] for f in index["fields"]} >= {"id", "radius", "velocity"}
+        assert index["has_series"] and "kinetic_energy" in index["series"]
+    finally:
+        server.shutdown()
+        server.server_close()
+
+
+def test_the_series_comes_by_column_with_units_from_the_sidecar(served):
+    folder, url, states = served
+    (folder / "series.meta.json").write_text(json.dumps(
+        {"columns": {"kinetic_energy": {"unit": "J", "description": "translational"}}}))
+    series = json.loads(get(url + "api/series")[0])
+    assert series["data"]["time"] == [s[0] for s in states]
+    assert series["units"]["kinetic_energy"] == "J"
+
+
+def test_bad_requests_name_the_parameter_and_the_range(served):
+    folder, url, _ = served
+    for query, words in [("frame=7", ["frame", "[0, 2]"]), ("frame=x", ["frame", "whole"]),
+                         ("frame=0&field=colour", ["field", "velocity", "radius"])]:
+        with pytest.raises(urllib.error.HTTPError) as caught:
+            get(url + "api/particles?" + query)
+        assert caught.value.code == 400
+        message = json.loads(caught.value.read())["error"]
+        assert all(word in message for word in words), message
+    for path in ["static/..%2Fdata.py", "static/data.py", "nothing"]:
+        with pytest.raises(urllib.error.HTTPError) as caught:
+            get(url + path)
+        assert caught.value.code == 404
+
+
+def test_a_missing_folder_or_a_taken_port_is_refused_by_name(tmp_path):
+    with pytest.raises(ConfigurationError, match="RUN_FOLDER"):
+        RunFolder(tmp_path / "no such run")
+    server, url = start(tmp_path)
+    try:
+        port = server.server_address[1]
+        with pytest.raises(ConfigurationError, match="--port"):
+            start(tmp_path, port=port)
+    finally:
+        server.shutdown()
+        server.server_close()
+    with pytest.raises(ConfigurationError, match=r"--port.*65535"):
+        start(tmp_path, port=70000)
+
+
+def test_granum_view_serves_the_folder_until_stopped(tmp_path):
+    write_run(tmp_path, frames=1)
+    process = subprocess.Popen([sys.executable, "-m", "granum.cli", "view", str(tmp_path),
+                                "--port", "0", "--no-browser"], stderr=subprocess.PIPE,
+                               text=True)
+    try:
+        line = process.stderr.readline()
+        assert "http://127.0.0.1:" in line, line
+        url = line.split(" at ")[1].split()[0]
+        page, headers = get(url)
+        assert b"granum view" in page and headers["Content-Type"].startswith("text/html")
+        assert json.loads(get(url + "api/index")[0])["frames"] == [0.0]
+    finally:
+        process.terminate()
+        process.wait(timeout=10)
+    missing = subprocess.run([sys.executable, "-m", "granum.cli", "view",
+                              str(tmp_path / "absent"), "--no-browser"], capture_output=True,
+                             text=True, timeout=60)
+    assert missing.returncode == 2 and "RUN_FOLDER" in missing.stderr
