@@ -9,6 +9,7 @@ renderer, so no GPU is needed either.
 from __future__ import annotations
 
 import base64
+import fcntl
 import json
 import os
 import shutil
@@ -32,6 +33,14 @@ def find_chromium() -> str | None:
     return None
 
 
+def _above(descriptor: int, lowest: int) -> int:
+    if descriptor > lowest:
+        return descriptor
+    moved = fcntl.fcntl(descriptor, fcntl.F_DUPFD_CLOEXEC, lowest + 1)
+    os.close(descriptor)
+    return moved
+
+
 class BrowserError(RuntimeError):
     pass
 
@@ -47,6 +56,9 @@ class Chromium:
         self.profile = tempfile.mkdtemp(prefix="granum-chromium-")
         to_browser, self._write = os.pipe()
         self._read, from_browser = os.pipe()
+        # the child's dup2 onto 3 and 4 must not overwrite one end with the other: move both
+        # above 4 first (a process with few files open gets its pipes at 3 and 4 themselves)
+        to_browser, from_browser = (_above(to_browser, 4), _above(from_browser, 4))
 
         def descriptors():  # in the child: the protocol's fds 3 (commands) and 4 (replies)
             os.dup2(to_browser, 3)

@@ -109,6 +109,13 @@ class RunFolder:
                                      "an existing folder written by granum run (or Runner)")
         self._cache = _Cache()
 
+    def prefetch(self) -> None:
+        """Read the first particle frame into the cache (the server does it at start, while
+        the browser opens)."""
+        frames = self.particle_frames()
+        if frames:
+            self._cache.get(self.folder / frames[0][1])
+
     def particle_frames(self) -> list[tuple[float, str]]:
         return read_index(self.folder / "particles.pvd")
 
@@ -120,7 +127,8 @@ class RunFolder:
         frames = self.particle_frames()
         fields = []
         if frames:
-            mesh = self._cache.get(self.folder / frames[-1][1])
+            # the first frame: the one the page shows first, so this read fills the cache
+            mesh = self._cache.get(self.folder / frames[0][1])
             fields = [{"name": name, "components": int(np.prod(np.shape(v)[1:], dtype=int))}
                       for name, v in mesh.point_data.items()]
         columns = self.series_columns()

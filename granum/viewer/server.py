@@ -128,6 +128,7 @@ def make_server(folder, port: int = 0, host: str = "127.0.0.1") -> ThreadingHTTP
         raise ConfigurationError("--port", port, f"a free port ({error.strerror}); try "
                                  "another, or 0 for any free port") from error
     server.daemon_threads = True
+    threading.Thread(target=run.prefetch, daemon=True).start()
     return server
 
 

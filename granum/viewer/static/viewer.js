@@ -371,7 +371,7 @@ async function start() {
   $("slider").oninput = () => loadFrame(Number($("slider").value));
   $("play").onclick = () => setPlaying(!view.playing);
   $("column").onchange = drawPlot;
-  await loadSeries();
+  const series = loadSeries(); // meanwhile the first frame loads
   if (!view.index.frames.length) {
     status.dataset.state = "empty";
     status.textContent = "no particle frames yet (waiting for the run)";
@@ -380,6 +380,7 @@ async function start() {
     const wanted = params.has("frame") ? Number(params.get("frame")) : 0;
     await loadFrame(Math.min(Math.max(wanted, 0), view.index.frames.length - 1));
   }
+  await series;
   setTimeout(refresh, 2000);
 }
 
