@@ -132,11 +132,16 @@ def crowded(project, status, states, index, where):
     return False
 
 
-@pytest.mark.parametrize("frame", [0, 2])
+def field_values(state, field):
+    _, _, radii, velocities = state
+    return {"velocity": np.linalg.norm(velocities, axis=1), "radius": radii}[field]
+
+
+@pytest.mark.parametrize(("frame", "field"), [(0, "velocity"), (2, "radius")])
 def test_the_page_draws_every_particle_and_wall_of_the_frame_where_they_are(browser, run,
-                                                                             frame):
+                                                                             frame, field):
     folder, url, states = run
-    status = load(browser, url + f"?frame={frame}&field=velocity")
+    status = load(browser, url + f"?frame={frame}&field={field}")
     picture = image(browser)
     time_, positions, radii, velocities = states[frame]
     walls = meshio.read(folder / f"walls/walls_{10 * frame:010d}.vtu")
@@ -149,7 +154,8 @@ def test_the_page_draws_every_particle_and_wall_of_the_frame_where_they_are(brow
 
     project = projector(status)
     centres, _ = project(positions)
-    speed = np.linalg.norm(velocities, axis=1)
+    assert status["field"] == field
+    speed = field_values(states[frame], field)  # the colouring field, from the state
     low, high = speed.min(), speed.max()
     checked = 0
     for i, (centre, radius) in enumerate(zip(centres, radii, strict=True)):
@@ -180,7 +186,11 @@ def test_the_page_draws_every_particle_and_wall_of_the_frame_where_they_are(brow
             assert np.ptp(backdrop) <= 20, (i, angle, backdrop)
     assert checked >= 5
 
-    # walls: pixels inside the projected triangles are glass, outside is the background
+    check_walls(picture, status, project, walls, centres, positions, radii)
+
+
+def check_walls(picture, status, project, walls, centres, positions, radii, sampled=200):
+    """Pixels inside the projected wall triangles are glass, outside is the background."""
     left, top, width, height = json.loads(status["canvas"])
     xs, ys = np.meshgrid(np.linspace(left + 2, left + width - 3, 60),
                          np.linspace(top + 2, top + height - 3, 40))
@@ -195,7 +205,7 @@ def test_the_page_draws_every_particle_and_wall_of_the_frame_where_they_are(brow
     background = np.all(samples == BACKGROUND, axis=1)
     outside = (coverage == -1) & ~near_particle
     inside = (coverage == 1) & ~near_particle
-    assert outside.sum() > 200 and inside.sum() > 200  # both regions are well sampled
+    assert outside.sum() > sampled and inside.sum() > sampled  # both regions well sampled
     assert background[outside].all()
     assert not background[inside].any()
 
@@ -216,3 +226,55 @@ def test_the_page_follows_a_run_in_progress(browser, tmp_path):
     finally:
         server.shutdown()
         server.server_close()
+
+
+def test_walls_move_with_the_particles_nearest_frame_in_time(browser, tmp_path):
+    """A gate plate written at its own times (0, 0.9, 2.2 ms) beside particle frames at 0, 1
+    and 2 ms: each particle frame shows the gate frame nearest in time, where its file puts
+    it."""
+    from granum.io.pvd import TimeSeries, frame_name, write_mesh
+
+    states = write_run(tmp_path, count=3, frames=3, walls=False)
+    series = TimeSeries(tmp_path / "walls.pvd")
+    (tmp_path / "walls").mkdir()
+    gates = []
+    for step, (time_, shift) in enumerate([(0.0, 0.0), (0.9e-3, 0.03), (2.2e-3, 0.06)]):
+        # an upright plate across the line of sight, sliding along x
+        corners = np.array([[0.01, 0.0, 0.0], [0.03, 0.0, 0.0], [0.03, 0.0, 0.08],
+                            [0.01, 0.0, 0.08]]) + [shift, 0.03, 0.0]
+        gate = meshio.Mesh(corners, [("triangle", np.array([[0, 1, 2], [0, 2, 3]]))])
+        name = frame_name("walls", step)
+        write_mesh(tmp_path / name, gate)
+        series.add(time_, step, name)
+        gates.append(gate)
+    server, url = start(tmp_path)
+    try:
+        for frame, expected in [(0, 0), (1, 1), (2, 2)]:
+            status = load(browser, url + f"?frame={frame}")
+            assert int(status["wallFrame"]) == expected and int(status["triangles"]) == 2
+            project = projector(status)
+            _, positions, radii, _ = states[frame]
+            centres, _ = project(positions)
+            check_walls(image(browser), status, project, gates[expected], centres, positions,
+                        radii, sampled=50)
+    finally:
+        server.shutdown()
+        server.server_close()
+
+
+def test_play_runs_through_the_frames(browser, run):
+    _, url, states = run
+    load(browser, url)
+    browser.evaluate("document.getElementById('play').click()")
+    status = json.loads(browser.wait_for(
+        f"(s => s.frame === '{len(states) - 1}' ? JSON.stringify(s) : '')"
+        "(document.getElementById('status').dataset)", timeout=15))
+    assert float(status["time"]) == states[-1][0]
+    # the series plot beside: its line is drawn (blue pixels on the white plot)
+    picture = image(browser)
+    rect = json.loads(browser.evaluate(
+        "JSON.stringify(document.getElementById('plot').getBoundingClientRect())"))
+    plot = picture[int(rect["top"]):int(rect["top"] + rect["height"]),
+                   int(rect["left"]):int(rect["left"] + rect["width"])]
+    line = (plot[..., 2] > 150) & (plot[..., 0] < 80)
+    assert line.sum() > 50
