@@ -167,6 +167,9 @@ class RunFolder:
         wall_time, name = frames[i]
         mesh = self._cache.get(self.folder / name)
         triangles = [block.data for block in mesh.cells if block.type == "triangle"]
+        # a quad (a mesh exported from CAD) as two triangles
+        triangles += [block.data[:, k] for block in mesh.cells if block.type == "quad"
+                      for k in ([0, 1, 2], [0, 2, 3])]
         triangles = (np.vstack(triangles) if triangles else np.zeros((0, 3))).astype(np.uint32)
         header = {"frame": i, "time": wall_time, "file": name, "triangles": len(triangles),
                   "vertices": len(mesh.points)}

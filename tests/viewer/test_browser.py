@@ -278,3 +278,32 @@ def test_play_runs_through_the_frames(browser, run):
                    int(rect["left"]):int(rect["left"] + rect["width"])]
     line = (plot[..., 2] > 150) & (plot[..., 0] < 80)
     assert line.sum() > 50
+
+
+def test_a_run_made_by_the_runner_is_drawn_whole(browser, tmp_path):
+    """A real (short) run of the small test case — open box and cylinder, falling beans —
+    with particle frames every 200 steps and wall frames every 600: every frame draws all the
+    particles and triangles of its files, and the wall frame nearest in time."""
+    import granum as gr
+    from granum.io.pvd import TimeSeries
+    from tests.case_helpers import small_case
+
+    sim = gr.Simulation.from_case(small_case(run={"steps": 600}))
+    gr.Runner(sim, tmp_path, progress=None).run()
+    particles, walls = TimeSeries(tmp_path / "particles.pvd"), TimeSeries(tmp_path / "walls.pvd")
+    particles.load(10**12)
+    walls.load(10**12)
+    assert [f[1] for f in particles.frames] == [0, 200, 400, 600]
+    assert [f[1] for f in walls.frames] == [0, 600]
+    server, url = start(tmp_path)
+    try:
+        for frame, wall_frame in [(1, 0), (2, 1), (3, 1)]:
+            status = load(browser, url + f"?frame={frame}")
+            points = meshio.read(tmp_path / particles.frames[frame][2]).points
+            triangles = meshio.read(tmp_path / walls.frames[wall_frame][2]).cells_dict
+            assert int(status["particles"]) == len(points) == len(sim.particles)
+            assert int(status["wallFrame"]) == wall_frame
+            assert int(status["triangles"]) == len(triangles["triangle"]) > 0
+    finally:
+        server.shutdown()
+        server.server_close()

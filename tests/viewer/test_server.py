@@ -157,3 +157,19 @@ def test_granum_view_serves_the_folder_until_stopped(tmp_path):
                               str(tmp_path / "absent"), "--no-browser"], capture_output=True,
                              text=True, timeout=60)
     assert missing.returncode == 2 and "RUN_FOLDER" in missing.stderr
+
+
+def test_quads_in_a_wall_frame_are_sent_as_two_triangles_each(tmp_path):
+    from granum.io.pvd import TimeSeries, frame_name, write_mesh
+
+    (tmp_path / "walls").mkdir()
+    square = np.array([[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0]], float)
+    write_mesh(tmp_path / frame_name("walls", 0), meshio.Mesh(square, [("quad", [[0, 1, 2, 3]])]))
+    TimeSeries(tmp_path / "walls.pvd").add(0.0, 0, frame_name("walls", 0))
+    header, (vertices, triangles) = RunFolder(tmp_path).walls(0.0)
+    assert header["triangles"] == 2
+    faces = triangles.reshape(-1, 3)
+    # the two triangles cover the unit square: their areas add up to 1
+    area = sum(0.5 * np.linalg.norm(np.cross(square[b] - square[a], square[c] - square[a]))
+               for a, b, c in faces)
+    assert area == pytest.approx(1.0)
