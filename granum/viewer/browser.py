@@ -79,11 +79,15 @@ class Chromium:
         self._arrived = threading.Condition()
         self._closed = False
         threading.Thread(target=self._listen, daemon=True).start()
-        target = self.call("Target.createTarget", url="about:blank")["targetId"]
-        self.session = self.call("Target.attachToTarget", targetId=target,
-                                 flatten=True)["sessionId"]
-        self.call("Emulation.setDeviceMetricsOverride", session=True, width=width,
-                  height=height, deviceScaleFactor=1, mobile=False)
+        try:
+            target = self.call("Target.createTarget", url="about:blank")["targetId"]
+            self.session = self.call("Target.attachToTarget", targetId=target,
+                                     flatten=True)["sessionId"]
+            self.call("Emulation.setDeviceMetricsOverride", session=True, width=width,
+                      height=height, deviceScaleFactor=1, mobile=False)
+        except (BrowserError, OSError) as error:
+            self.close()
+            raise BrowserError(f"Chromium ({executable}) did not start: {error}") from error
 
     def _listen(self):
         buffer = b""
@@ -112,7 +116,10 @@ class Chromium:
         message = {"id": number, "method": method, "params": params}
         if session:
             message["sessionId"] = self.session
-        os.write(self._write, json.dumps(message).encode() + b"\0")
+        try:
+            os.write(self._write, json.dumps(message).encode() + b"\0")
+        except BrokenPipeError as error:
+            raise BrowserError(f"{method}: the browser has exited") from error
         deadline = time.monotonic() + timeout
         with self._arrived:
             while number not in self._replies:
@@ -155,10 +162,11 @@ class Chromium:
         return base64.b64decode(data)
 
     def close(self) -> None:
-        try:
-            self.call("Browser.close", timeout=5)
-        except BrowserError:
-            pass
+        if self.process.poll() is None:
+            try:
+                self.call("Browser.close", timeout=5)
+            except BrowserError:
+                pass
         try:
             self.process.wait(timeout=10)
         except subprocess.TimeoutExpired:

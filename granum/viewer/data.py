@@ -36,8 +36,12 @@ def read_index(path: Path) -> list[tuple[float, str]]:
     frames = []
     for entry in root.iter("DataSet"):
         name = entry.get("file")
-        if name and (path.parent / name).is_file():
-            frames.append((float(entry.get("timestep", "nan")), name))
+        try:
+            time = float(entry.get("timestep"))
+        except (TypeError, ValueError):
+            continue  # no time: nowhere to put it on the slider
+        if name and np.isfinite(time) and (path.parent / name).is_file():
+            frames.append((time, name))
     return sorted(frames, key=lambda frame: frame[0])
 
 
