@@ -77,10 +77,12 @@ vec3 colormap(float t) {
 
 const sphereProgram = gl && program(`#version 300 es
 in vec3 a_position; in float a_radius; in float a_value;
-uniform mat4 u_vp; uniform float u_scale; uniform vec2 u_range;
-out float v_t;
+uniform mat4 u_vp; uniform mat4 u_view; uniform float u_scale; uniform vec2 u_range;
+out float v_t; out float v_z; out float v_radius;
 void main() {
   vec4 clip = u_vp * vec4(a_position, 1.0);
+  v_z = (u_view * vec4(a_position, 1.0)).z;
+  v_radius = a_radius;
   gl_Position = clip;
   // diameter in pixels: 2 r × (focal length in pixels) / depth
   gl_PointSize = max(2.0 * a_radius * u_scale / clip.w, 1.0);
@@ -88,14 +90,21 @@ void main() {
   v_t = span > 0.0 ? (a_value - u_range.x) / span : 0.5;
 }`, `#version 300 es
 precision highp float;
-in float v_t; out vec4 color;
+in float v_t; in float v_z; in float v_radius; out vec4 color;
+uniform mat4 u_projection;
 ${COLORMAP}
 void main() {
   vec2 p = gl_PointCoord * 2.0 - 1.0;
   float r2 = dot(p, p);
   if (r2 > 1.0) discard;
+  float nz = sqrt(1.0 - r2);
   // lit from the camera: the centre has exactly the colour-bar colour of its value
-  color = vec4(colormap(v_t) * (0.3 + 0.7 * sqrt(1.0 - r2)), 1.0);
+  color = vec4(colormap(v_t) * (0.3 + 0.7 * nz), 1.0);
+  // the depth of the sphere's surface, not of a flat disc: touching spheres show where
+  // they meet (the camera looks along -z in view space, so the near surface is at z + r nz)
+  float z = v_z + v_radius * nz;
+  float ndc = (u_projection[2][2] * z + u_projection[3][2]) / -z;
+  gl_FragDepth = 0.5 * ndc + 0.5;
 }`);
 
 const wallProgram = gl && program(`#version 300 es
@@ -169,7 +178,8 @@ function matrices() {
     c.target[2] + c.distance * Math.sin(e)];
   const near = Math.max(c.distance - 2 * c.radius, c.distance * 1e-3);
   const projection = perspective(FOV, canvas.width / canvas.height, near, c.distance + 2 * c.radius);
-  return { eye, projection, viewProjection: multiply(projection, lookAt(eye, c.target, [0, 0, 1])) };
+  const viewMatrix = lookAt(eye, c.target, [0, 0, 1]);
+  return { eye, projection, viewMatrix, viewProjection: multiply(projection, viewMatrix) };
 }
 
 function resize() {
@@ -204,6 +214,8 @@ function draw() {
   if (view.particles > 0) {
     gl.useProgram(sphereProgram);
     gl.uniformMatrix4fv(gl.getUniformLocation(sphereProgram, "u_vp"), false, m.viewProjection);
+    gl.uniformMatrix4fv(gl.getUniformLocation(sphereProgram, "u_view"), false, m.viewMatrix);
+    gl.uniformMatrix4fv(gl.getUniformLocation(sphereProgram, "u_projection"), false, m.projection);
     gl.uniform1f(gl.getUniformLocation(sphereProgram, "u_scale"), m.projection[5] * canvas.height / 2);
     gl.uniform2f(gl.getUniformLocation(sphereProgram, "u_range"), view.range[0], view.range[1]);
     gl.uniform3fv(gl.getUniformLocation(sphereProgram, "u_stops"), STOPS.flat().map((x) => x / 255));
