@@ -75,11 +75,33 @@ def scalar(values: np.ndarray) -> np.ndarray:
     values = np.asarray(values, dtype=np.float64)
     if values.ndim == 1:
         return values
-    return np.linalg.norm(values.reshape(len(values), -1), axis=1)
+    return np.sqrt(np.sum(values ** 2, axis=tuple(range(1, values.ndim))))
+
+
+def read_frame(path: Path):
+    """A VTU frame as a meshio mesh. meshio 5.3 cannot read back a frame with no points (it
+    concatenates zero compressed blocks and fails), which is what a factory-fed run writes
+    before its first particle; such a frame is read as an empty mesh with the fields its XML
+    header names."""
+    import meshio
+
+    try:
+        return meshio.read(path)
+    except ValueError:
+        root = ElementTree.parse(path).getroot()
+        piece = root.find("./UnstructuredGrid/Piece")
+        if piece is None or int(piece.get("NumberOfPoints", "-1")) != 0:
+            raise
+        fields = {}
+        for array in piece.iterfind("./PointData/DataArray"):
+            components = int(array.get("NumberOfComponents", "1"))
+            shape = (0,) if components == 1 else (0, components)
+            fields[array.get("Name")] = np.zeros(shape)
+        return meshio.Mesh(np.zeros((0, 3)), [], point_data=fields)
 
 
 class _Cache:
-    """meshio frames by (file, modification time): a frame is read once, however often the
+    """Frames by (file, modification time): a frame is read once, however often the
     page asks for it (play loops, field changes). Kept small: a 50,000-particle frame is a few
     MB as float64."""
 
@@ -89,13 +111,11 @@ class _Cache:
         self.lock = threading.Lock()
 
     def get(self, path: Path):
-        import meshio
-
         key = (str(path), path.stat().st_mtime_ns)
         with self.lock:
             if key in self.items:
                 return self.items[key]
-        mesh = meshio.read(path)
+        mesh = read_frame(path)
         with self.lock:
             self.items[key] = mesh
             while len(self.items) > self.size:

@@ -173,3 +173,26 @@ def test_quads_in_a_wall_frame_are_sent_as_two_triangles_each(tmp_path):
     area = sum(0.5 * np.linalg.norm(np.cross(square[b] - square[a], square[c] - square[a]))
                for a, b, c in faces)
     assert area == pytest.approx(1.0)
+
+
+def test_a_frame_with_no_particles_yet_is_shown_empty(tmp_path):
+    """A factory-fed run writes its first frames before any particle exists; meshio cannot
+    read such a frame back, the viewer can (an empty frame, its fields named)."""
+    import granum as gr
+    from granum.io import ParticleVTK
+
+    sim = gr.Simulation(gr.Box(np.zeros(3), np.ones(3)), dt=1e-4)
+    bean = sim.add_material(gr.Material("soybean", 1200, 2.6e7, 0.25))
+    writer = ParticleVTK(every_steps=1)
+    writer.start(sim, tmp_path)
+    writer.write(sim)  # no particles yet
+    sim.add_particles([[0.5, 0.5, 0.5]], 0.01, bean)
+    sim.step, sim.time = 1, 1e-4
+    writer.write(sim)
+    with pytest.raises(ValueError):  # why the viewer reads empty frames itself
+        meshio.read(tmp_path / "particles/particles_0000000000.vtu")
+    run = RunFolder(tmp_path)
+    assert {f["name"] for f in run.index()["fields"]} >= {"radius", "velocity"}
+    header, (position, radius, speed) = run.particles(0, "velocity")
+    assert header["count"] == 0 and len(position) == len(radius) == len(speed) == 0
+    assert run.particles(1, "radius")[0]["count"] == 1

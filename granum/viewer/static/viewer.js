@@ -164,7 +164,10 @@ function bounds(points, box) {
 // The camera looks at the centre of what the first frame holds (particles and walls), from
 // azimuth -60°, elevation 25°, z up, far enough that the bounding sphere fits the view.
 function frameCamera(box) {
-  if (!isFinite(box[0][0])) box = [[-1, -1, -1], [1, 1, 1]];
+  // nothing to look at yet (a run before its first particle, no walls): a provisional view,
+  // framed again on the first frame that holds something
+  view.provisional = !isFinite(box[0][0]);
+  if (view.provisional) box = [[-1, -1, -1], [1, 1, 1]];
   const target = [0, 1, 2].map((k) => (box[0][k] + box[1][k]) / 2);
   const radius = Math.max(Math.hypot(...[0, 1, 2].map((k) => box[1][k] - box[0][k])) / 2, 1e-9);
   view.camera = { target, distance: 1.15 * radius / Math.sin(FOV / 2), azimuth: -60,
@@ -269,9 +272,11 @@ async function loadFrame(frame) {
         new Uint32Array(w.data, w.offset + 12 * w.header.vertices, 3 * w.header.triangles), gl.DYNAMIC_DRAW);
       gl.bindVertexArray(null);
     }
-    if (!view.camera) {
-      const inf = Infinity;
-      frameCamera(bounds(vertices, bounds(positions, [[inf, inf, inf], [-inf, -inf, -inf]])));
+    if (!view.camera || view.provisional) {
+      const inf = Infinity, box = bounds(positions, [[inf, inf, inf], [-inf, -inf, -inf]]);
+      const largest = new Float32Array(p.data, p.offset + 12 * n, n).reduce((a, r) => Math.max(a, r), 0);
+      for (let k = 0; k < 3; k++) { box[0][k] -= largest; box[1][k] += largest; } // whole spheres
+      frameCamera(bounds(vertices, box));
     }
     Object.assign(view, { frame, particles: n, triangles: w.header.triangles, time: p.header.time,
       wallFrame: w.header.frame, range: [p.header.min, p.header.max], field: p.header.field });
@@ -360,7 +365,9 @@ async function refresh() {
     const grew = index.frames.length !== view.index.frames.length;
     view.index = index;
     $("slider").max = Math.max(index.frames.length - 1, 0);
-    if (grew) {
+    if (view.frame >= index.frames.length && index.frames.length) {
+      loadFrame(index.frames.length - 1); // the run was started again: fewer frames now
+    } else if (grew) {
       await loadSeries();
       if ($("follow").checked && !view.playing) loadFrame(index.frames.length - 1);
     }
