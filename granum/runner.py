@@ -34,11 +34,13 @@ from pathlib import Path
 
 import numpy as np
 
+from . import kernel_cache
 from .errors import ConfigurationError, GranumError
-from .io import atomic, checkpoint, run_folder
+from .io import atomic, checkpoint, run_folder, totals
 from .io.base import Writer
 from .io.checkpoint import Checkpoint
 from .io.figures import global_figures, wall_label
+from .io.units import numeric_units
 
 SUMMARY = run_folder.SUMMARY
 #: signals that stop a run with a final checkpoint, and how messages name them
@@ -78,10 +80,19 @@ def _clock(seconds: float) -> str:
 
 
 class Progress:
-    """A one-line progress bar on a terminal, periodic log lines otherwise."""
+    """A one-line progress bar on a terminal, periodic log lines otherwise.
+
+    The ETA is the remaining steps over a recent rate: steps over wall time of the chunks that
+    ended in the last ``window`` seconds (at least the last ``least_chunks`` of them), so it
+    follows a run whose steps grow dearer as a factory fills it. The first chunk after the
+    start is left out — it still compiles what Numba compiles lazily (the placement kernel of a
+    factory, a wall's motion) — and until a rate is known the display says ``ETA --`` rather
+    than a guess. ``clock``: seconds, default ``time.perf_counter`` (tests pass their own).
+    """
 
     def __init__(self, stream, total_steps: int, end_time: float, mode="auto",
-                 log_every: float = 5.0):
+                 log_every: float = 5.0, clock=None, window: float = 20.0,
+                 least_chunks: int = 3):
         self.stream = stream
         self.total = max(total_steps, 1)
         self.end_time = end_time
@@ -89,33 +100,56 @@ class Progress:
             mode = "bar" if hasattr(stream, "isatty") and stream.isatty() else "log"
         self.mode = mode
         self.log_every = log_every
-        self.started = wallclock.perf_counter()
+        self.clock = wallclock.perf_counter if clock is None else clock
+        self.window = float(window)
+        self.least_chunks = int(least_chunks)
+        self.started = self.clock()
         self.last_log = self.started
         self.first_step = None
+        self.last = None
+        self.chunks: list[tuple[float, int, float]] = []  # (seconds, steps, ended at)
+        self.warm = False
         self.shown = False
+
+    def rate(self) -> float | None:
+        """Steps per wall-clock second of the recent chunks, None before one is measured."""
+        seconds = sum(c[0] for c in self.chunks)
+        steps = sum(c[1] for c in self.chunks)
+        return steps / seconds if seconds > 0 and steps > 0 else None
+
+    def eta(self, step: int) -> float | None:
+        """Seconds left at ``step``, None while no rate is known."""
+        rate = self.rate()
+        return None if rate is None else max(self.total - step, 0) / rate
+
+    def _measure(self, now: float, step: int) -> None:
+        if self.last is not None and step > self.last[1]:
+            if self.warm:
+                self.chunks.append((now - self.last[0], step - self.last[1], now))
+                while (len(self.chunks) > self.least_chunks
+                       and now - self.chunks[0][2] > self.window):
+                    self.chunks.pop(0)
+            self.warm = True
+        self.last = (now, step)
 
     def update(self, simulation, final: bool = False):
         if self.mode in (None, False, "none"):
             return
-        now = wallclock.perf_counter()
+        now = self.clock()
         step = simulation.step
         if self.first_step is None:
             self.first_step = step
             self.started = now
-            self.window = [(now, step)]
+            self.last = (now, step)
             return
-        # rate over the last ~10 s, so the first chunk's kernel compilation fades from the ETA
-        self.window.append((now, step))
-        while len(self.window) > 2 and now - self.window[1][0] >= 10.0:
-            self.window.pop(0)
-        elapsed = now - self.window[0][0]
-        done = step - self.window[0][1]
-        rate = done / elapsed if elapsed > 0 else 0.0
-        eta = (self.total - step) / rate if rate > 0 else math.inf
-        particle_rate = rate * len(simulation.particles)
+        self._measure(now, step)
+        rate = self.rate()
+        eta = 0.0 if final else self.eta(step)
+        particle_rate = (f"{rate * len(simulation.particles):.3g} particle-steps/s"
+                         if rate is not None else "-- particle-steps/s")
         fraction = min(step / self.total, 1.0)
         text = (f"t = {simulation.time:.4g}/{self.end_time:.4g} s  step {step}/{self.total}  "
-                f"{particle_rate:.3g} particle-steps/s  ETA {_clock(0 if final else eta)}")
+                f"{particle_rate}  ETA {'--' if eta is None else _clock(eta)}")
         if self.mode == "bar":
             width = 24
             filled = int(round(width * fraction))
@@ -193,17 +227,23 @@ class Runner:
             pass
 
     # -- the run --------------------------------------------------------------------------------
-    def run(self, resume: bool = False) -> dict:
+    def run(self, resume: bool = False, continued: bool = False) -> dict:
         """Run; returns the summary (also written to summary.json). Raises
         :class:`Interrupted` after writing a checkpoint when stopped by SIGINT or SIGTERM, and
         :class:`~granum.io.run_folder.OccupiedFolderError` (before anything runs) when the
-        folder holds an earlier run and neither ``resume`` nor ``overwrite`` was given."""
+        folder holds an earlier run and neither ``resume`` nor ``overwrite`` was given.
+
+        ``continued``: the simulation in memory goes on from an earlier run into this folder
+        (``Simulation.run(out=...)`` called again): its writers keep what they wrote up to the
+        current step and carry on, nothing is restored from the checkpoint."""
         sim = self.simulation
         started = wallclock.perf_counter()
         if resume and self.overwrite:
             raise ConfigurationError("overwrite", True, "False when resuming (resume continues "
                                      "the earlier run, overwrite deletes it)")
-        if not resume:
+        if continued:
+            resume = False
+        elif not resume:
             if self.overwrite:
                 run_folder.remove_earlier_run(self.directory)
             else:
@@ -214,9 +254,16 @@ class Runner:
             if sub.is_dir():
                 atomic.remove_stale_temporaries(sub)
         self.case_hash, self.case_text = self._case()
-        resumed_from = None
+        resumed_from = sim.step if continued else None
         warnings = []
-        if resume:
+        notice = None if continued else kernel_cache.compile_notice(sim)
+        if notice:
+            self.stream.write(f"granum: {notice}\n")
+            self.stream.flush()
+        kernels_started = wallclock.perf_counter()
+        if continued:
+            sim.prepare()
+        elif resume:
             snapshot = checkpoint.restore(sim, directory / checkpoint.FILE_NAME, self.case_hash)
             resumed_from = sim.step
             if snapshot["threads"] != sim._threads:
@@ -226,6 +273,7 @@ class Runner:
                     f"for bit (pass --threads {snapshot['threads']} for that)")
         else:
             sim.prepare()
+        kernel_seconds = wallclock.perf_counter() - kernels_started
         dt = sim._dt
         target = int(self.steps) if self.steps is not None else int(round(self.until / dt))
         writers: list[Writer] = list(getattr(sim, "outputs", []))
@@ -250,6 +298,19 @@ class Runner:
                 if not isinstance(w, Checkpoint):
                     w.write(sim)
                     written_at[index] = sim.step
+        if sim.step < target:
+            # one step now compiles (or loads) the stepping kernel before the progress display
+            # starts, so its first rate is the run's (the results do not depend on where a run
+            # is cut into pieces: see the module docstring)
+            kernels_started = wallclock.perf_counter()
+            sim.run(steps=1)
+            kernel_seconds += wallclock.perf_counter() - kernels_started
+            write_due()
+        if notice:
+            kernel_cache.remember(kernel_seconds, kernel_cache.laws(sim))
+            self.stream.write(f"granum: kernels ready ({kernel_seconds:.0f} s)\n")
+            self.stream.flush()
+        self.kernel_seconds = kernel_seconds
         chunk = chunk_steps(len(sim.particles))
         progress = Progress(self.stream, target, target * dt, self.progress_mode,
                             self.log_every)
@@ -307,7 +368,7 @@ class Runner:
         files = [SUMMARY, checkpoint.FILE_NAME]
         for w in writers:
             files += [f for f in w.files() if f not in files]
-        return {
+        summary = {
             "case": self.case_path,
             "case_hash": self.case_hash,
             "granum_version": __version__,
@@ -318,6 +379,7 @@ class Runner:
             "threading_layer": _threading_layer(),
             "wall_seconds": wallclock.perf_counter() - started,
             "compute_seconds": statistics["wall_seconds"],
+            "kernel_seconds": getattr(self, "kernel_seconds", 0.0),
             "particle_steps": statistics["particle_steps"],
             "particle_steps_per_second": statistics["particle_steps_per_second"],
             "neighbor_rebuilds": statistics["rebuilds"],
@@ -330,8 +392,11 @@ class Runner:
             "interrupted": interrupted,
             "materials": [m.name for m in sim.materials],
             "final": final,
+            **totals.summary_entries(sim),
             "files": files,
         }
+        summary["units"] = numeric_units(summary)
+        return summary
 
 
 def _threading_layer() -> str:

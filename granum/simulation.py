@@ -860,8 +860,19 @@ class Simulation:
         if not self._prepared:
             self._prepare()
 
-    def run(self, steps: int | None = None, until: float | None = None) -> None:
-        """Advance ``steps`` steps, or until simulated time ``until`` (s)."""
+    def run(self, steps: int | None = None, until: float | None = None, out=None,
+            progress=None, stream=None, overwrite: bool = False):
+        """Advance ``steps`` steps, or until simulated time ``until`` (s).
+
+        ``out``: a folder to run into as ``granum run`` does (:class:`granum.Runner`: the
+        writers, checkpoint, summary.json; called again with the same folder, the run carries
+        on there) — returns the summary. ``progress``: True (or ``"bar"``/``"log"``) shows the
+        command line's progress display on ``stream`` (default stderr). ``overwrite``: replace
+        an earlier run in ``out``. See :mod:`granum.python_run`."""
+        if out is not None or progress not in (None, False):
+            from . import python_run
+
+            return python_run.run(self, steps, until, out, progress, stream, overwrite)
         self._check_run_arguments(steps, until)
         self.prepare()
         target = self._target_steps(steps, until)

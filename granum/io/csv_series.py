@@ -1,6 +1,12 @@
 """A CSV time series of global figures: time (s), step, particles, kinetic and rotational
 energy (J), potential energy (J), contact count, particle mass in the domain (kg), and each
-wall's force (N) and torque (N·m) as ``wallK_KIND_force_x`` ... columns.
+wall's force (N) and torque (N·m) as ``<wall>_force_x`` ... columns, then each factory's and
+outlet's totals and rates (:mod:`granum.io.totals`: ``factoryK_inserted``,
+``outletK_removed_mass``, ``outletK_mass_flow`` in kg/s since the previous row, ...).
+
+One header row of plain names, so ``pandas.read_csv`` reads it as is; the unit and meaning of
+every column are in the sidecar ``series.meta.json`` (:mod:`granum.io.units`), written
+atomically when the series starts.
 
 The file is rewritten atomically at every write (rows kept in memory) rather than appended, so a
 killed run never leaves a torn last line; the cost is linear in the rows written so far
@@ -12,10 +18,20 @@ from __future__ import annotations
 
 import csv
 import io
+import json
 
-from . import atomic
+from . import atomic, totals
 from .base import Writer
 from .figures import global_figures
+from .units import columns_meta
+
+
+def series_figures(simulation, before: dict | None = None) -> dict:
+    """One row: the global figures, the factory and outlet totals, and their rates since the
+    row ``before`` (the previous row's figures, None for the first)."""
+    figures = {**global_figures(simulation), **totals.totals(simulation)}
+    figures.update(totals.rates(figures, before))
+    return figures
 
 
 class SeriesCSV(Writer):
@@ -25,12 +41,15 @@ class SeriesCSV(Writer):
     summary = ("a CSV time series of energies, contact count, mass in the domain and wall "
                "loads (series.csv)")
     file_name = "series.csv"
+    meta_name = "series.meta.json"
+    extra_files = [meta_name]
 
     def start(self, simulation, directory, resume_step=None):
         super().start(simulation, directory, resume_step)
         self.path = self.directory / self.file_name
-        self.columns = list(global_figures(simulation))
+        self.columns = list(series_figures(simulation))
         self.rows: list[list[str]] = []
+        self.previous = None
         if resume_step is not None and self.path.exists():
             with open(self.path, newline="") as handle:
                 reader = csv.reader(handle)
@@ -39,11 +58,22 @@ class SeriesCSV(Writer):
                     step = self.columns.index("step")
                     self.rows = [row for row in reader
                                  if len(row) == len(header) and int(row[step]) <= resume_step]
+                if self.rows:  # the rates of the next row count from the last one kept
+                    self.previous = {c: float(v) for c, v in zip(self.columns, self.rows[-1],
+                                                                 strict=True)}
+        atomic.write_text(self.directory / self.meta_name,
+                          json.dumps(columns_meta(self.columns), indent=2,
+                                     ensure_ascii=False) + "\n")
 
     def write(self, simulation):
-        figures = global_figures(simulation)
         step = self.columns.index("step")
         self.rows = [row for row in self.rows if int(row[step]) != simulation.step]
+        if self.previous is not None and self.previous["step"] >= simulation.step:
+            self.previous = None  # the same step again (the final write): no new interval
+            if self.rows:
+                self.previous = {c: float(v) for c, v in zip(self.columns, self.rows[-1],
+                                                             strict=True)}
+        figures = series_figures(simulation, self.previous)
         self.rows.append([repr(figures[c]) if isinstance(figures[c], float) else str(figures[c])
                           for c in self.columns])
         buffer = io.StringIO()
@@ -51,6 +81,7 @@ class SeriesCSV(Writer):
         writer.writerow(self.columns)
         writer.writerows(self.rows)
         atomic.write_text(self.path, buffer.getvalue())
+        self.previous = figures
 
     def files(self):
-        return [self.file_name]
+        return [self.file_name, self.meta_name]

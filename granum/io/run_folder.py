@@ -1,7 +1,8 @@
 """What in an output folder belongs to a granum run, so that a new run never silently replaces
 an earlier one (its checkpoint above all) and ``--overwrite`` deletes only granum's own files.
 
-A run's files have fixed names: ``summary.json``, ``checkpoint.h5``, ``series.csv``, and for
+A run's files have fixed names: ``summary.json``, ``checkpoint.h5``, ``series.csv`` (with
+``series.meta.json``), and for
 each frame writer ``<prefix>.pvd`` with its frames ``<prefix>/<prefix>_<10-digit step>.vtu``
 (:func:`granum.io.pvd.frame_name`). Anything else in the folder — a user's notes, a copy of the
 case, their own post-processing — is not granum's and is never counted nor removed.
@@ -40,6 +41,7 @@ def _names() -> tuple[list[str], list[str]]:
             names.append(f"{writer.prefix}.pvd")
         elif getattr(writer, "file_name", None):
             names.append(writer.file_name)
+        names += getattr(writer, "extra_files", [])  # sidecars (series.meta.json)
     return names, prefixes
 
 

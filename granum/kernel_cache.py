@@ -1,0 +1,88 @@
+"""Is the stepping kernel compiled already? What a run says before a long first compile.
+
+A case's contact laws are composed into one generated kernel module (``compose.compile_models``)
+in the cache folder (``$GRANUM_CACHE_DIR`` or ``~/.cache/granum/kernels``) under a name hashed
+from its source; Numba's ``cache=True`` keeps the machine code next to it in ``__pycache__`` as
+``<module>.<function>-<line>.pyXY.nbi`` (index) and ``.nbc`` (code) files. A kernel whose
+``advance`` has no index file there has never been compiled on this machine: its first run spends
+about a minute compiling before the first step, which looks like a hang unless it is said.
+
+The usual time: a cold compile of hertz + mindlin, the default laws, measured on the 2-core
+development machine (Numba 0.6x, Python 3.11, other work running beside it): 62 s to prepare
+(force kernel) and 9 s more for the first step (stepping kernel), 71 s in all; loading the same
+kernels from the cache took 0.5 s. Other law combinations take about as long (each is one
+generated module). The last cold compile measured here is kept in ``compile_seconds.json`` in the
+cache folder, and quoted instead when there is one.
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+from .io import atomic
+
+#: seconds of a cold compile of one law combination on the development machine (see above)
+USUAL_COMPILE_SECONDS = 71.0
+MEMORY_FILE = "compile_seconds.json"
+
+
+def kernel_cached(module) -> bool:
+    """Whether the generated kernel ``module``'s stepping function has machine code cached."""
+    path = Path(module.__file__)
+    cache = path.parent / "__pycache__"
+    return any(cache.glob(f"{path.stem}.advance-*.nbi"))
+
+
+def usual_seconds(folder: Path | None = None) -> tuple[float, str]:
+    """(seconds, where the figure comes from) of a cold compile on this machine."""
+    try:
+        data = json.loads((_folder(folder) / MEMORY_FILE).read_text())
+        return float(data["seconds"]), "the last cold compile on this machine"
+    except (OSError, ValueError, KeyError, TypeError):
+        return USUAL_COMPILE_SECONDS, "measured on a 2-core machine"
+
+
+def remember(seconds: float, laws: str, folder: Path | None = None) -> None:
+    """Keep the duration of a cold compile for the next notice (best effort)."""
+    try:
+        atomic.write_text(_folder(folder) / MEMORY_FILE,
+                          json.dumps({"seconds": round(float(seconds), 1), "laws": laws}) + "\n")
+    except OSError:  # a read-only cache folder: the measured default is quoted instead
+        pass
+
+
+def _folder(folder):
+    if folder is not None:
+        return Path(folder)
+    from .models.contact.compose import cache_folder
+
+    return cache_folder()
+
+
+def laws(simulation) -> str:
+    """The law combinations a simulation's kernel holds, e.g. ``hertz + mindlin``."""
+    names = [simulation.contact.describe()]
+    for interaction in getattr(simulation, "_interactions", {}).values():
+        if interaction.contact is not None:
+            text = interaction.contact.describe()
+            if text not in names:
+                names.append(text)
+    return "; ".join(names)
+
+
+def compile_notice(simulation) -> str | None:
+    """The line to print before preparing ``simulation`` when its kernel is not compiled yet,
+    else None (also when the kernel cannot be looked up: preparing will say why)."""
+    from .errors import GranumError
+
+    try:
+        module = simulation._pair_models()[0]
+    except (GranumError, ValueError):
+        return None
+    if kernel_cached(module):
+        return None
+    seconds, source = usual_seconds()
+    return (f"compiling the contact kernels for {laws(simulation)} (not in the cache "
+            f"{Path(module.__file__).parent}); this takes about {seconds:.0f} s ({source}), "
+            "once per law combination and granum version")
