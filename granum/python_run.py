@@ -79,6 +79,7 @@ def run(simulation, steps=None, until=None, out=None, progress=None, stream=None
                 simulation.run(steps=min(target, (simulation.step // chunk + 1) * chunk)
                                - simulation.step)
                 display.update(simulation)
+            display.update(simulation, final=True)
         finally:
             display.close()
         return None

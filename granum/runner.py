@@ -104,7 +104,7 @@ class Progress:
         self.window = float(window)
         self.least_chunks = int(least_chunks)
         self.started = self.clock()
-        self.last_log = self.started
+        self.last_log = -math.inf  # the first measured line is shown at once
         self.first_step = None
         self.last = None
         self.chunks: list[tuple[float, int, float]] = []  # (seconds, steps, ended at)
@@ -155,10 +155,9 @@ class Progress:
             filled = int(round(width * fraction))
             bar = "#" * filled + "-" * (width - filled)
             self.stream.write(f"\r[{bar}] {100 * fraction:3.0f}%  {text} ")
-            if final:
-                self.stream.write("\n")
+            self.stream.write("\n" if final else "")
             self.stream.flush()
-            self.shown = True
+            self.shown = not final
         elif final or now - self.last_log >= self.log_every:
             self.stream.write(f"granum: {100 * fraction:3.0f}%  {text}\n")
             self.stream.flush()
@@ -333,6 +332,7 @@ class Runner:
                     break
             if not interrupted:
                 write_due(force=True)
+                progress.update(sim, final=True)
         finally:
             for number, handler in previous.items():
                 signal.signal(number, handler)
