@@ -24,9 +24,12 @@ after a second signal, the last checkpoint is intact).
 from __future__ import annotations
 
 import argparse
+import math
 import sys
 import tempfile
 from pathlib import Path
+
+import numpy as np
 
 EXIT_FAILED = 1
 EXIT_INVALID = 2
@@ -106,8 +109,9 @@ def cmd_check(args) -> int:
 def _pair_rows(sim):
     from .materials import PairInput
 
-    state = sim.particles
-    used = sorted(set(state.material.tolist()))
+    # the materials present and those the factories will bring
+    used = sorted(set(sim.particles.material.tolist())
+                  | {sim._material_index(f.material) for f in sim._factories})
     wall_materials = sorted({sim._material_index(w.material) for w in sim.walls})
     rows = []
     seen = set()
@@ -134,42 +138,82 @@ def _bytes(count: float) -> str:
     return f"{count:.3g} TB"  # pragma: no cover
 
 
-def memory_estimate(sim, threads: int, neighbors_per_particle: float = 7.0) -> dict:
+def memory_estimate(sim, threads: int, neighbors_per_particle: float = 7.0,
+                    particles: float | None = None) -> dict:
     """Bytes the run will hold (:func:`granum.memory.run_bytes`: a dense bed, about 7
-    neighbours per particle in the half list; each wall near a third of the particles)."""
+    neighbours per particle in the half list; each wall near a third of the particles) with
+    ``particles`` (default: those present now)."""
     from .memory import run_bytes
 
     slots = max(1, sum(len(part.history) for part in sim.contact.parts()))
     for interaction in sim._interactions.values():
         if interaction.contact is not None:
             slots = max(slots, interaction.contact.history_size())
-    return run_bytes(len(sim.particles), threads, slots, len(sim.walls), neighbors_per_particle)
+    count = len(sim.particles) if particles is None else int(math.ceil(particles))
+    return run_bytes(count, threads, slots, len(sim.walls), neighbors_per_particle)
 
 
-def output_estimate(sim, steps: int, dt: float) -> list[tuple[str, int, float]]:
+def _particle_frame_bytes(sim, folder: Path) -> tuple[float, float]:
+    """(bytes of an empty particle frame, bytes per particle), measured by writing frames of
+    0 and 1000 particles drawn like the case's (its particles, else a factory's sizes)."""
+    from types import SimpleNamespace
+
+    from .io import ParticleVTK
+    from .state import ParticleState
+
+    rng = np.random.default_rng(7)
+    if len(sim.particles):
+        radii = rng.choice(sim.particles.radius, 1000)
+    elif sim._factories:
+        radii = sim._factories[0].size.sample(rng, 1000)
+    else:
+        radii = np.full(1000, 1e-3)
+    sizes = []
+    for n in (0, 1000):
+        state = ParticleState()
+        if n:
+            state.append(rng.random((n, 3)), radii, 1000.0, 0, rng.normal(size=(n, 3)))
+        probe = ParticleVTK(every_steps=1)
+        probe.start(sim, folder / f"probe{n}")
+        probe.write(SimpleNamespace(particles=state, step=0, time=0.0))
+        sizes.append(sum(p.stat().st_size for p in Path(probe.directory).rglob("*.vtu")))
+    return float(sizes[0]), (sizes[1] - sizes[0]) / 1000.0
+
+
+def output_estimate(sim, steps: int, dt: float, count=None) -> list[tuple[str, int, float]]:
     """``(writer, files, bytes)`` per writer; particle and wall frames are measured by writing
-    one of each to a temporary folder, the rest estimated."""
+    frames to a temporary folder (particle frames sized for the count at each frame's time,
+    ``count``: a :class:`granum.run_estimate.CountEstimate`), the rest estimated."""
     from .io import ContactVTK, ParticleVTK, SeriesCSV, WallVTK
     from .io.checkpoint import Checkpoint
+    from .run_estimate import CountEstimate
 
+    count = CountEstimate(sim) if count is None else count
     out = []
-    n = len(sim.particles)
     with tempfile.TemporaryDirectory() as folder:
         for writer in getattr(sim, "outputs", []):
-            frames = steps // writer.interval(dt) + 2
-            if isinstance(writer, (ParticleVTK, WallVTK)):
+            interval = writer.interval(dt)
+            frames = steps // interval + 2
+            counts = np.array([count.at(k * interval * dt) for k in range(steps // interval + 1)]
+                              + [count.at(steps * dt)])
+            if isinstance(writer, ParticleVTK):
+                empty, per = _particle_frame_bytes(sim, Path(folder))
+                out.append((writer.type, frames, float(np.sum(empty + per * counts))))
+            elif isinstance(writer, WallVTK):
                 probe = type(writer)(every_steps=1)
                 probe.start(sim, Path(folder) / type(writer).__name__)
                 probe.write(sim)
                 size = sum(p.stat().st_size for p in Path(probe.directory).rglob("*.vtu"))
                 out.append((writer.type, frames, frames * size))
             elif isinstance(writer, ContactVTK):
-                out.append((writer.type, frames, frames * (n * 3.5 * 40 + n * 24)))
+                out.append((writer.type, frames, float(np.sum(counts * (3.5 * 40 + 24)))))
             elif isinstance(writer, SeriesCSV):
-                columns = 8 + 6 * len(sim.walls)
-                out.append((writer.type, 1, frames * columns * 20))
+                columns = (8 + 6 * len(sim.walls) + 4 * len(sim._factories)
+                           + 3 * len(sim._outlets))
+                out.append((writer.type, 2, frames * columns * 20))
             elif isinstance(writer, Checkpoint):
-                out.append((writer.type, 1, memory_estimate(sim, 1)["total"]))
+                out.append((writer.type, 1, memory_estimate(
+                    sim, 1, particles=count.peak(steps * dt))["total"]))
     return out
 
 
@@ -178,6 +222,7 @@ def cmd_info(args) -> int:
 
     from .case import case_hash, case_memory_estimate, validate_case
     from .memory import available_bytes
+    from .run_estimate import CountEstimate
     from .simulation import Simulation
 
     spec = validate_case(args.case)  # refuses a case whose run would not fit in memory
@@ -192,13 +237,29 @@ def cmd_info(args) -> int:
         args.case, args.threads)
     threads = sim.threads or numba.get_num_threads()
     state = sim.particles
+    count = CountEstimate(sim)
     print(f"case: {args.case}  (hash {case_hash(sim.case)[:12]})")
     counts = {m.name: int((state.material == i).sum()) for i, m in enumerate(sim.materials)}
-    print(f"particles: {len(state)}  (" + ", ".join(f"{k}: {v}" for k, v in counts.items()
-                                                    if v) + ")")
+    print(f"particles: {len(state)} at the start"
+          + (" (" + ", ".join(f"{k}: {v}" for k, v in counts.items() if v) + ")"
+             if len(state) else "")
+          + (f", and {len(sim._factories)} factor{'y' if len(sim._factories) == 1 else 'ies'}"
+             if sim._factories else ""))
     if len(state):
         print(f"radius: {state.radius.min():.4g}–{state.radius.max():.4g} m, total mass "
               f"{state.mass.sum():.4g} kg")
+    for index, factory in enumerate(sim._factories):
+        what = (f"{factory.rate:g} particles/s" if factory.rate is not None
+                else f"{factory.mass_rate:g} kg/s")
+        bounds = [f"total {factory.total}" if factory.total is not None else "",
+                  f"total_mass {factory.total_mass:g} kg" if factory.total_mass is not None
+                  else "", f"stop {factory.stop:g} s" if factory.stop is not None else ""]
+        material = sim.materials[sim._material_index(factory.material)].name
+        print(f"factories[{index}]: {material}"
+              f", {what} every {factory.interval:g} s from {factory.start:g} s"
+              + "".join(f", {b}" for b in bounds if b)
+              + f"; radius {factory.size.smallest:.4g}–{factory.size.largest:.4g} m, mean "
+                f"particle mass {count.factories[index][1]:.4g} kg")
     print(f"walls: {len(sim.walls)}   threads: {threads}   integrator: {sim.integrator}")
     print("materials:")
     for m in sim.materials:
@@ -208,28 +269,44 @@ def cmd_info(args) -> int:
     for name, e, g, rest, mu, mur, model in _pair_rows(sim):
         print(f"  {name:<20} E* {e:.4g} Pa  G* {g:.4g} Pa  e {rest:g}  μ {mu:g}  μr {mur:g}  "
               f"{model}")
-    if not len(state):
-        print("time step: no particles, so no Rayleigh time step")
+    if not len(state) and not sim._factories:
+        print("time step: no particles and no factories, so no Rayleigh time step")
         return 0
     report = sim.time_step_report()
     dt = report["dt"]
-    print(f"time step: Rayleigh {report['rayleigh_time_step']:.4g} s, dt {dt:.4g} s "
-          f"({report['dt_over_rayleigh']:.2f} × Rayleigh); Hertz contact time "
-          f"{report['hertz_contact_time']:.4g} s at {report['expected_impact_speed']:.3g} m/s "
-          f"= {report['steps_per_contact']:.1f} steps per contact")
+    smallest = min(r for r, _ in sim._smallest_by_material().values())
+    print(f"time step: Rayleigh {report['rayleigh_time_step']:.4g} s of the smallest radius "
+          f"{smallest:.4g} m"
+          + (" (a factory's: the lower bound of its size distribution, quantile 0 — the "
+             "clip of a normal or log-normal)" if sim._factories else "")
+          + f", dt {dt:.4g} s ({report['dt_over_rayleigh']:.2f} × Rayleigh); Hertz contact "
+          f"time {report['hertz_contact_time']:.4g} s at {report['expected_impact_speed']:.3g} "
+          f"m/s = {report['steps_per_contact']:.1f} steps per contact")
     run = getattr(sim, "run_length", None)
     steps = 0
+    end = 0.0
     if run:
         steps = run["steps"] if "steps" in run else int(round(run["until"] / dt))
-        print(f"run: {steps} steps = {steps * dt:.4g} s simulated, "
-              f"{steps * len(state):.3g} particle-steps")
-    memory = memory_estimate(sim, threads)
-    print(f"memory: about {_bytes(memory['total'])} (particles {_bytes(memory['particles'])}, "
-          f"neighbour list {_bytes(memory['neighbor_list'])}, per-thread buffers "
-          f"{_bytes(memory['thread_buffers'])}, wall contacts "
+        end = steps * dt
+        print(f"run: {steps} steps = {end:.4g} s simulated, "
+              f"{count.particle_steps(end, dt) if sim._factories else steps * len(state):.3g} "
+              "particle-steps")
+    if sim._factories and run:
+        print("particles over time (factory schedules; outlets not counted, so an upper "
+              "bound):")
+        for t in count.report_times(end):
+            parts = count.by_material(sim, t)
+            print(f"  t = {t:<8.4g} s  {count.at(t):>10.0f}"
+                  + ("  (" + ", ".join(f"{k}: {v:.0f}" for k, v in parts.items()) + ")"
+                     if len(parts) > 1 else ""))
+    peak = count.peak(end)
+    memory = memory_estimate(sim, threads, particles=peak)
+    print(f"memory: about {_bytes(memory['total'])} for {peak:.0f} particles (particles "
+          f"{_bytes(memory['particles'])}, neighbour list {_bytes(memory['neighbor_list'])}, "
+          f"per-thread buffers {_bytes(memory['thread_buffers'])}, wall contacts "
           f"{_bytes(memory['wall_contacts'])}; dense-bed estimate)")
     if run and getattr(sim, "outputs", []):
-        rows = output_estimate(sim, steps, dt)
+        rows = output_estimate(sim, steps, dt, count)
         total = sum(r[2] for r in rows)
         print(f"output: about {_bytes(total)} in all")
         for kind, files, size in rows:

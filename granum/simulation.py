@@ -532,25 +532,38 @@ class Simulation:
             self.particles) else 0.0
         return max(fall + moving, 1e-3)
 
+    def _smallest_by_material(self) -> dict[int, tuple[float, float]]:
+        """(smallest radius m, its mass kg) per material, over the particles present and those
+        the factories will make (the lower bound of their size distributions)."""
+        state = self.particles
+        out = {}
+        for index in np.unique(state.material).tolist():
+            mask = state.material == index
+            out[index] = (float(state.radius[mask].min()), float(state.mass[mask].min()))
+        for factory in self._factories:
+            index = self._material_index(factory.material)
+            radius = factory.size.smallest
+            mass = self.materials[index].density * 4.0 / 3.0 * math.pi * radius ** 3
+            if index not in out or radius < out[index][0]:
+                out[index] = (radius, mass)
+        return out
+
     def time_step_report(self) -> dict:
         """Rayleigh step, chosen dt and the shortest Hertz contact time at the expected impact
-        speed (over every pair of materials present, particles and walls)."""
+        speed (over every pair of materials present or that factories bring, particles and
+        walls)."""
         rayleigh = self.rayleigh_time_step()
         speed = self._impact_speed()
-        state = self.particles
         shortest = math.inf
-        used = sorted(set(np.unique(state.material).tolist()))
+        smallest = self._smallest_by_material()
+        used = sorted(smallest)
         wall_materials = sorted({self._material_index(w.material) for w in self.walls})
         for a in used:
-            mask = state.material == a
-            radius = float(state.radius[mask].min())
-            mass = float(state.mass[mask].min())
+            radius, mass = smallest[a]
             for b in sorted(set(used) | set(wall_materials)):
                 pair = PairInput(self.materials[a], self.materials[b], self.interaction(a, b))
                 if b in used:
-                    mask_b = state.material == b
-                    rb = float(state.radius[mask_b].min())
-                    mb = float(state.mass[mask_b].min())
+                    rb, mb = smallest[b]
                     r_eff, m_eff = radius * rb / (radius + rb), mass * mb / (mass + mb)
                     shortest = min(shortest, hertz_contact_time(speed, r_eff, m_eff,
                                                                 pair.youngs_eff))
