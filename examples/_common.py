@@ -52,9 +52,21 @@ def output_folder(args, name) -> Path:
     return folder
 
 
-def advance(sim, seconds, args):
-    """Run ``seconds`` of simulated time, or only ``args.steps`` steps in a smoke test."""
+def add_outputs(sim, every=0.05, series_every=0.01):
+    """The writers a case file's ``outputs`` would list: particle and wall frames every
+    ``every`` s (ParaView: particles.pvd, walls.pvd) and the series every ``series_every`` s."""
+    sim.add_output(gr.io.ParticleVTK(every=every))
+    sim.add_output(gr.io.WallVTK(every=every))
+    sim.add_output(gr.io.SeriesCSV(every=series_every))
+
+
+def advance(sim, seconds, args, folder=None):
+    """Run ``seconds`` of simulated time, or only ``args.steps`` steps in a smoke test. With
+    ``folder``, as ``granum run`` does: the frames, series, checkpoint and summary.json go
+    there and the progress display to stderr; called again with the same folder the run goes
+    on there (an earlier run of the example in it is replaced)."""
+    options = {} if folder is None else {"out": folder, "progress": True, "overwrite": True}
     if args.steps is not None:
-        sim.run(steps=args.steps)
+        sim.run(steps=args.steps, **options)
     else:
-        sim.run(until=sim.time + seconds)
+        sim.run(until=sim.time + seconds, **options)

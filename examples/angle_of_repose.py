@@ -64,10 +64,10 @@ def build(friction=0.45, threads=None, rows=20, seed=1):
     return sim, cylinder
 
 
-def run(sim, cylinder, args, settle=0.5, lift_speed=0.05, lift=0.13, after=0.5):
-    _common.advance(sim, settle, args)
+def run(sim, cylinder, args, settle=0.5, lift_speed=0.05, lift=0.13, after=0.5, folder=None):
+    _common.advance(sim, settle, args, folder)
     cylinder.motion = gr.Translation((0, 0, lift_speed), start=sim.time)
-    _common.advance(sim, lift / lift_speed + after, args)
+    _common.advance(sim, lift / lift_speed + after, args, folder)
     s = sim.particles
     heap = (s.position[:, 2] > 0.0) & (s.inv_mass > 0)  # free beans on the base
     return gr.analysis.angle_of_repose(s.position[heap], s.radius[heap],
@@ -104,7 +104,8 @@ def main(argv=None):
                              friction=(float, 0.45, "bean-bean friction coefficient"))
     out = _common.output_folder(args, "angle_of_repose")
     sim, cylinder = build(args.friction, args.threads)
-    result = run(sim, cylinder, args)
+    _common.add_outputs(sim)
+    result = run(sim, cylinder, args, folder=out / "run")
     summary = {"friction": args.friction, "angle_left": result.left,
                "angle_right": result.right, "angle": result.mean, "particles": len(sim.particles),
                "simulated_time": sim.time, "statistics": sim.statistics}

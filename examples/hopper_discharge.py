@@ -69,10 +69,14 @@ def build(orifice, threads=None, seed=3, friction=0.4):
     return sim, gate, outlet
 
 
-def discharge(orifice, args, settle=0.3, duration=0.5, friction=0.4):
-    """Settle, open, discharge; returns a dict of the measured figures."""
+def discharge(orifice, args, settle=0.3, duration=0.5, friction=0.4, folder=None):
+    """Settle, open, discharge; returns a dict of the measured figures. With ``folder`` the
+    run's frames, series (with the outlet's mass and flow rate), checkpoint and summary.json
+    go there, as ``granum run`` writes them."""
     sim, gate, outlet = build(orifice, args.threads, friction=friction)
-    _common.advance(sim, settle, args)
+    if folder is not None:
+        _common.add_outputs(sim, every=0.02, series_every=0.005)
+    _common.advance(sim, settle, args, folder)
     s = sim.particles
     region = gr.CylinderRegion((0, 0, BOTTOM + 0.01), (0, 0, 1), SILO_DIAMETER / 2 - 0.006,
                                0.03)
@@ -81,7 +85,7 @@ def discharge(orifice, args, settle=0.3, duration=0.5, friction=0.4):
     travel = max(0.05, orifice + 0.02)
     gate.motion = gr.Translation((1.0, 0, 0), start=sim.time, stop=sim.time + travel)
     opened = sim.time
-    _common.advance(sim, duration, args)
+    _common.advance(sim, duration, args, folder)
     history = outlet.history
     out = {"orifice": orifice, "bulk_density": bulk, "particles": int(len(s)),
            "time": (history["time"] - opened).tolist(), "mass": history["mass"].tolist(),
@@ -123,8 +127,9 @@ def plot(results, fit, path):
     plt.close(fig)
 
 
-def sweep(orifices, args, **options):
-    results = [discharge(o, args, **options) for o in orifices]
+def sweep(orifices, args, out=None, **options):
+    results = [discharge(o, args, folder=None if out is None else out / f"run_{o * 1e3:.0f}mm",
+                         **options) for o in orifices]
     fit = None
     if args.steps is None and len(results) >= 3:
         rho = float(np.mean([r["bulk_density"] for r in results]))
@@ -139,7 +144,7 @@ def main(argv=None):
                              orifices=(str, "18,22,26", "orifice diameters (mm), comma separated"))
     out = _common.output_folder(args, "hopper_discharge")
     orifices = [float(x) * 1e-3 for x in args.orifices.split(",")]
-    results, fit = sweep(orifices, args)
+    results, fit = sweep(orifices, args, out)
     summary = {"results": [{k: v for k, v in r.items() if k not in ("time", "mass")}
                            for r in results], "beverloo_fit": fit}
     (out / "summary.json").write_text(json.dumps(summary, indent=2, default=float))

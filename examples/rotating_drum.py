@@ -11,6 +11,9 @@ samples (``granum.analysis.lacey_index``) are recorded: the angle settles to the
 of repose within half a turn while the index climbs from 0 (segregated) towards 1.
 
     python examples/rotating_drum.py          # 2 turns, about two minutes on 2 cores
+
+The run itself (particle and drum frames for ParaView, series.csv, checkpoint, summary.json)
+goes to out/examples/rotating_drum/run/, as ``granum run`` writes it.
 """
 
 from __future__ import annotations
@@ -59,14 +62,14 @@ def measure(sim, left_ids):
     return angle, lacey.M
 
 
-def run(sim, drum, left_ids, args, settle=0.3, turns=2.0, every=0.25):
-    _common.advance(sim, settle, args)
+def run(sim, drum, left_ids, args, settle=0.3, turns=2.0, every=0.25, folder=None):
+    _common.advance(sim, settle, args, folder)
     start = sim.time
     drum.motion = gr.Rotation((0, 1, 0), rpm=RPM, start=start)
     series = {"time": [], "angle": [], "lacey": []}
     total = turns * 60.0 / RPM
     while sim.time - start < total - 1e-9:
-        _common.advance(sim, every, args)
+        _common.advance(sim, every, args, folder)
         angle, lacey = measure(sim, left_ids)
         series["time"].append(sim.time - start)
         series["angle"].append(angle)
@@ -102,7 +105,8 @@ def main(argv=None):
                              turns=(float, 2.0, "drum turns to simulate"))
     out = _common.output_folder(args, "rotating_drum")
     sim, drum, left_ids = build(args.threads)
-    series = run(sim, drum, left_ids, args, turns=args.turns)
+    _common.add_outputs(sim)
+    series = run(sim, drum, left_ids, args, turns=args.turns, folder=out / "run")
     late = [a for t, a in zip(series["time"], series["angle"], strict=True)
             if t > 0.5 * 60 / RPM]
     summary = {"particles": len(sim.particles), "rpm": RPM,

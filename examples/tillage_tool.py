@@ -69,11 +69,11 @@ def build(threads=None, seed=5):
     return sim, tool
 
 
-def run(sim, tool, args, settle=0.35, travel=0.15):
-    _common.advance(sim, settle, args)
+def run(sim, tool, args, settle=0.35, travel=0.15, folder=None):
+    _common.advance(sim, settle, args, folder)
     start = sim.time
     tool.motion = gr.Translation((SPEED, 0.0, 0.0), start=start, stop=start + travel / SPEED)
-    _common.advance(sim, travel / SPEED, args)
+    _common.advance(sim, travel / SPEED, args, folder)
     steady = start + 0.3 * travel / SPEED  # the tine has built up its surcharge
     stats = (gr.analysis.draft_statistics(tool.history, start=steady, end=sim.time)
              if args.steps is None else None)
@@ -106,7 +106,8 @@ def main(argv=None):
     args = _common.arguments(__doc__.splitlines()[0], argv)
     out = _common.output_folder(args, "tillage_tool")
     sim, tool = build(args.threads)
-    start, stats = run(sim, tool, args)
+    _common.add_outputs(sim, every=0.02, series_every=0.002)
+    start, stats = run(sim, tool, args, folder=out / "run")
     summary = {"particles": len(sim.particles), "statistics": sim.statistics}
     if stats is not None:
         summary.update({name: vars(value) for name, value in stats.items()})

@@ -21,3 +21,11 @@ def test_example_runs_a_few_steps(name, tmp_path):
     module.main(["--steps", "3", "--no-plot", "--out", str(tmp_path)])
     if name != "beverloo":
         assert (tmp_path / "summary.json").exists()
+        # the run itself as granum run writes it (issue #16, item 10)
+        runs = [tmp_path / "run"] if name != "hopper_discharge" else sorted(
+            tmp_path.glob("run_*mm"))
+        assert runs
+        for run in runs:
+            for written in ("particles.pvd", "walls.pvd", "series.csv", "series.meta.json",
+                            "summary.json", "checkpoint.h5"):
+                assert (run / written).exists(), (run, written)
