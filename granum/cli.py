@@ -331,8 +331,15 @@ def cmd_run(args) -> int:
         raise CaseError([Issue("run", "required key is missing: {steps: N} or {until: T} "
                                       "to run the case")], args.case)
     progress = None if args.progress == "none" else args.progress
-    print(f"granum: running {args.case}: {len(sim.particles)} particles, output to {out}",
-          file=sys.stderr)
+    extra = ""
+    if sim._factories:
+        from .run_estimate import CountEstimate
+
+        run = sim.run_length
+        end = run["until"] if "until" in run else run["steps"] * sim.dt
+        extra = f" (up to {CountEstimate(sim).peak(end):.0f} with the factories)"
+    print(f"granum: running {args.case}: {len(sim.particles)} particles{extra}, output to "
+          f"{out}", file=sys.stderr)
     summary = Runner(sim, out, progress=progress, case_path=args.case,
                      overwrite=args.overwrite).run(resume=args.resume)
     rate = summary["particle_steps_per_second"]

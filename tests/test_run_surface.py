@@ -87,3 +87,12 @@ def test_python_run_in_phases_continues_one_run_folder(tmp_path):
     rows = (tmp_path / "series.csv").read_text().splitlines()
     assert rows[1].split(",")[1] == "0" and rows[-1].split(",")[1] == "200"
     assert sorted(int(Path(f).stem.split("_")[-1]) for f in indexed) == steps
+
+
+def test_progress_without_an_output_folder_goes_to_the_stream(tmp_path):
+    sim = gr.Simulation.from_case(small_case())
+    stream = io.StringIO()
+    assert sim.run(steps=40, progress="log", stream=stream) is None
+    assert sim.step == 40
+    assert "step 40/40" in stream.getvalue() and "100%" in stream.getvalue()
+    assert not list(tmp_path.iterdir())  # nothing written

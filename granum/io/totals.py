@@ -51,16 +51,13 @@ def rates(now: dict, before: dict | None) -> dict:
     """Rate columns between two rows (``time`` and the totals of :func:`totals`); 0 for the
     first row or rows at the same time."""
     out = {}
+    span = 0.0 if before is None else now["time"] - before["time"]
     for name in now:
         for ending, total in RATE_OF.items():
-            if not name.endswith(total) or (total == "_inserted" and name.endswith("_mass")):
-                continue
-            column = name[: -len(total)] + ending
-            span = 0.0 if before is None else now["time"] - before["time"]
-            if span > 0 and name in before:
-                out[column] = (float(now[name]) - float(before[name])) / span
-            else:
-                out[column] = 0.0
+            if name.endswith(total):  # "_inserted" does not end "_inserted_mass"
+                column = name[: -len(total)] + ending
+                out[column] = ((float(now[name]) - float(before[name])) / span
+                               if span > 0 and name in before else 0.0)
     return out
 
 
