@@ -155,7 +155,9 @@ def memory_estimate(sim, threads: int, neighbors_per_particle: float = 7.0,
 
 def _particle_frame_bytes(sim, folder: Path) -> tuple[float, float]:
     """(bytes of an empty particle frame, bytes per particle), measured by writing frames of
-    0 and 1000 particles drawn like the case's (its particles, else a factory's sizes)."""
+    0 and 1000 particles drawn like the case's (its particles, else a factory's sizes). The
+    frames are zlib-compressed and these hold random values, which do not compress: an upper
+    bound (a bed at rest writes about half of it, a flowing hopper about 0.85)."""
     from types import SimpleNamespace
 
     from .io import ParticleVTK
@@ -171,8 +173,11 @@ def _particle_frame_bytes(sim, folder: Path) -> tuple[float, float]:
     sizes = []
     for n in (0, 1000):
         state = ParticleState()
-        if n:
-            state.append(rng.random((n, 3)), radii, 1000.0, 0, rng.normal(size=(n, 3)))
+        if n:  # random values throughout: a frame is compressed, and zeros would shrink it
+            state.append(rng.random((n, 3)), radii, 1000.0, 0, rng.normal(size=(n, 3)),
+                         rng.normal(size=(n, 3)))
+            state.force[:] = rng.normal(size=(n, 3))
+            state.material[:] = rng.integers(0, 2, n)
         probe = ParticleVTK(every_steps=1)
         probe.start(sim, folder / f"probe{n}")
         probe.write(SimpleNamespace(particles=state, step=0, time=0.0))

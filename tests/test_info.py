@@ -12,7 +12,7 @@ from granum.cli import main
 from granum.insertion import BoxRegion, Factory
 from granum.run_estimate import CountEstimate, mean_particle_mass
 from granum.timestep import rayleigh_time_step
-from tests.case_helpers import ROOT
+from tests.case_helpers import ROOT, small_case
 
 HOPPER = str(ROOT / "examples" / "hopper_discharge.yaml")
 
@@ -93,3 +93,21 @@ def test_count_estimate_of_a_mass_rate_factory_matches_a_run():
     assert factory.inserted == pytest.approx(estimate.at(0.04), rel=0.10)
     assert estimate.at(0.0) == 0 and np.isclose(estimate.at(0.02) * 2, estimate.at(0.04),
                                                 rtol=0.05)
+
+
+def test_particle_frame_size_estimate_matches_a_frame_written_from_a_run(tmp_path):
+    from granum.cli import _particle_frame_bytes
+
+    sim = gr.Simulation.from_case(small_case(run={"steps": 50}))
+    sim.run(steps=50)  # moving, spinning, loaded beans: a frame as a run writes it
+    writer = gr.io.ParticleVTK(every_steps=1)
+    writer.start(sim, tmp_path / "real")
+    writer.write(sim)
+    real = sum(p.stat().st_size for p in (tmp_path / "real").rglob("*.vtu"))
+    empty, per = _particle_frame_bytes(sim, tmp_path)
+    # frames are zlib-compressed; the estimate fills every field with random values, which do
+    # not compress, so it is an upper bound: this bed nearly at rest packs into about 60 bytes
+    # a bean against the estimate's 130, the flowing hopper of examples/hopper_discharge.yaml
+    # into about 117 (12.4 MB written against 14.3 MB estimated, outlets not counted)
+    estimate = empty + per * len(sim.particles)
+    assert real <= estimate <= 2.5 * real

@@ -2,7 +2,8 @@
 energy (J), potential energy (J), contact count, particle mass in the domain (kg), and each
 wall's force (N) and torque (N·m) as ``<wall>_force_x`` ... columns, then each factory's and
 outlet's totals and rates (:mod:`granum.io.totals`: ``factoryK_inserted``,
-``outletK_removed_mass``, ``outletK_mass_flow`` in kg/s since the previous row, ...).
+``outletK_removed_mass``, ``outletK_mass_flow`` in kg/s since the previous row on the
+writer's schedule, ...).
 
 One header row of plain names, so ``pandas.read_csv`` reads it as is; the unit and meaning of
 every column are in the sidecar ``series.meta.json`` (:mod:`granum.io.units`), written
@@ -58,9 +59,7 @@ class SeriesCSV(Writer):
                     step = self.columns.index("step")
                     self.rows = [row for row in reader
                                  if len(row) == len(header) and int(row[step]) <= resume_step]
-                if self.rows:  # the rates of the next row count from the last one kept
-                    self.previous = {c: float(v) for c, v in zip(self.columns, self.rows[-1],
-                                                                 strict=True)}
+                self.previous = self._last_on_schedule(simulation, resume_step + 1)
         atomic.write_text(self.directory / self.meta_name,
                           json.dumps(columns_meta(self.columns), indent=2,
                                      ensure_ascii=False) + "\n")
@@ -69,10 +68,8 @@ class SeriesCSV(Writer):
         step = self.columns.index("step")
         self.rows = [row for row in self.rows if int(row[step]) != simulation.step]
         if self.previous is not None and self.previous["step"] >= simulation.step:
-            self.previous = None  # the same step again (the final write): no new interval
-            if self.rows:
-                self.previous = {c: float(v) for c, v in zip(self.columns, self.rows[-1],
-                                                             strict=True)}
+            # the same step written again (the run's last write)
+            self.previous = self._last_on_schedule(simulation, simulation.step)
         figures = series_figures(simulation, self.previous)
         self.rows.append([repr(figures[c]) if isinstance(figures[c], float) else str(figures[c])
                           for c in self.columns])
@@ -81,7 +78,20 @@ class SeriesCSV(Writer):
         writer.writerow(self.columns)
         writer.writerows(self.rows)
         atomic.write_text(self.path, buffer.getvalue())
-        self.previous = figures
+        if simulation.step % self.interval(simulation._dt) == 0:
+            self.previous = figures
+
+    def _last_on_schedule(self, simulation, before: int) -> dict | None:
+        """The last row kept before step ``before`` at a multiple of this writer's interval, as
+        numbers. Rates count
+        from rows on the schedule only: a run writes one more row where it ends, and a run
+        continued from there (resumed, or extended) must give the next row the rates an
+        uninterrupted run gives it."""
+        step = self.columns.index("step")
+        for row in reversed(self.rows):
+            if int(row[step]) % self.interval(simulation._dt) == 0 and int(row[step]) < before:
+                return {c: float(v) for c, v in zip(self.columns, row, strict=True)}
+        return None
 
     def files(self):
         return [self.file_name, self.meta_name]
