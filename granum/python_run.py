@@ -17,8 +17,10 @@ Without ``out``, ``progress=True`` shows the same display on an ordinary run.
 from __future__ import annotations
 
 import sys
+import time
 from pathlib import Path
 
+from . import kernel_cache
 from .errors import ConfigurationError
 
 DEFAULT_FRAMES = 50
@@ -70,7 +72,15 @@ def run(simulation, steps=None, until=None, out=None, progress=None, stream=None
     count = _steps_of(simulation, steps, until)
     target = simulation.step + count
     if out is None:
+        notice = None if simulation._prepared else kernel_cache.compile_notice(simulation)
+        if notice:
+            stream.write(f"granum: {notice}\n")
+        started = time.perf_counter()
         simulation.prepare()
+        if simulation.step < target:  # compiles the stepping kernel too (granum.runner)
+            simulation.run(steps=1)
+        if notice:
+            stream.write(f"granum: kernels ready ({time.perf_counter() - started:.0f} s)\n")
         display = Progress(stream, target, simulation._time_at(target), mode)
         display.update(simulation)
         chunk = chunk_steps(len(simulation.particles))

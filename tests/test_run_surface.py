@@ -96,3 +96,15 @@ def test_progress_without_an_output_folder_goes_to_the_stream(tmp_path):
     assert sim.step == 40
     assert "step 40/40" in stream.getvalue() and "100%" in stream.getvalue()
     assert not list(tmp_path.iterdir())  # nothing written
+
+
+def test_progress_without_an_output_folder_announces_a_compile(monkeypatch, tmp_path):
+    monkeypatch.setattr(kernel_cache, "kernel_cached", lambda module: False)
+    monkeypatch.setattr(kernel_cache, "_folder", lambda folder=None: tmp_path)
+    sim = gr.Simulation.from_case(small_case())
+    stream = io.StringIO()
+    sim.run(steps=20, progress="log", stream=stream)
+    text = stream.getvalue()
+    assert text.index("compiling the contact kernels") < text.index("kernels ready (") < \
+        text.index("ETA")
+    assert sim.step == 20
