@@ -297,42 +297,41 @@ class Runner:
                 if not isinstance(w, Checkpoint):
                     w.write(sim)
                     written_at[index] = sim.step
-        if sim.step < target:
-            # one step now compiles (or loads) the stepping kernel before the progress display
-            # starts, so its first rate is the run's (the results do not depend on where a run
-            # is cut into pieces: see the module docstring)
-            kernels_started = wallclock.perf_counter()
-            sim.run(steps=1)
-            warm_up = wallclock.perf_counter() - kernels_started
-            kernel_seconds += warm_up
-            # kept on the simulation: its statistics add up over runs, so must this
-            sim._warm_up_seconds = getattr(sim, "_warm_up_seconds", 0.0) + warm_up
-            write_due()
-        if notice:
-            kernel_cache.remember(kernel_seconds, kernel_cache.laws(sim))
-            self.stream.write(f"granum: kernels ready ({kernel_seconds:.0f} s)\n")
-            self.stream.flush()
-        self.kernel_seconds = kernel_seconds
-        chunk = chunk_steps(len(sim.particles))
         progress = Progress(self.stream, target, target * dt, self.progress_mode,
                             self.log_every)
-        progress.update(sim)
         previous = {}
         if threading.current_thread() is threading.main_thread():
             previous = {number: signal.signal(number, self._on_signal)
                         for number in STOP_SIGNALS}
         interrupted = False
         try:
-            while sim.step < target:
+            if sim.step < target:
+                # one step now compiles (or loads) the stepping kernel before the progress
+                # display starts, so its first rate is the run's (the results do not depend on
+                # where a run is cut into pieces: see the module docstring)
+                kernels_started = wallclock.perf_counter()
+                sim.run(steps=1)
+                warm_up = wallclock.perf_counter() - kernels_started
+                kernel_seconds += warm_up
+                # kept on the simulation: its statistics add up over runs, so must this
+                sim._warm_up_seconds = getattr(sim, "_warm_up_seconds", 0.0) + warm_up
+                write_due()
+            if notice:
+                kernel_cache.remember(kernel_seconds, kernel_cache.laws(sim))
+                self.stream.write(f"granum: kernels ready ({kernel_seconds:.0f} s)\n")
+                self.stream.flush()
+            self.kernel_seconds = kernel_seconds
+            chunk = chunk_steps(len(sim.particles))
+            progress.update(sim)
+            interrupted = self._interrupted  # a signal during the compile
+            while sim.step < target and not interrupted:
                 step = sim.step
                 boundary = min([target, (step // chunk + 1) * chunk]
                                + [(step // k + 1) * k for k in intervals])
                 sim.run(steps=boundary - step)
                 write_due()
                 progress.update(sim)
-                if self._interrupted:
-                    interrupted = True
-                    break
+                interrupted = self._interrupted
             if not interrupted:
                 write_due(force=True)
                 progress.update(sim, final=True)
