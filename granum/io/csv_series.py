@@ -78,8 +78,14 @@ class SeriesCSV(Writer):
         writer.writerow(self.columns)
         writer.writerows(self.rows)
         atomic.write_text(self.path, buffer.getvalue())
-        if simulation.step % self.interval(simulation._dt) == 0:
+        if simulation.step % self._steps_between_rows(simulation) == 0:
             self.previous = figures
+
+    def _steps_between_rows(self, simulation) -> int:
+        # the step in use once the run is set up; a simulation written without being run (a
+        # script placing particles by hand) has only its requested or Rayleigh step
+        dt = getattr(simulation, "_dt", None)
+        return self.interval(dt if dt is not None else simulation.dt)
 
     def _last_on_schedule(self, simulation, before: int) -> dict | None:
         """The last row kept before step ``before`` at a multiple of this writer's interval, as
@@ -89,7 +95,7 @@ class SeriesCSV(Writer):
         uninterrupted run gives it."""
         step = self.columns.index("step")
         for row in reversed(self.rows):
-            if int(row[step]) % self.interval(simulation._dt) == 0 and int(row[step]) < before:
+            if int(row[step]) % self._steps_between_rows(simulation) == 0 and int(row[step]) < before:
                 return {c: float(v) for c, v in zip(self.columns, row, strict=True)}
         return None
 
