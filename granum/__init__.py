@@ -66,3 +66,8 @@ from .walls import (  # noqa: E402
 
 __all__ += ["MeshWall", "TriangleMesh", "parts", "Translation", "Rotation", "Vibration", "Table",
             "Composed", "Factory", "Outlet", "BoxRegion", "CylinderRegion", "analysis"]
+
+# reading a run folder back (series, frames, wall loads, contacts, case)
+from .io.run_reader import Run, open_run  # noqa: E402
+
+__all__ += ["open_run", "Run"]

@@ -179,6 +179,15 @@ class Runner:
             data = sim.to_case()
         return case_hash(data), dump_case(data)
 
+    def _copy_case(self, directory: Path) -> None:
+        """``case.yaml``: the case as the run sees it, for :func:`granum.open_run` (not over
+        the user's own case file when it is run from inside its output folder)."""
+        copy = directory / "case.yaml"
+        if (self.case_path and copy.exists() and Path(self.case_path).exists()
+                and copy.samefile(self.case_path)):
+            return
+        atomic.write_text(copy, self.case_text)
+
     # -- signals --------------------------------------------------------------------------------
     def _on_signal(self, signum, frame):
         if self._interrupted:  # a second signal: stop now
@@ -214,6 +223,7 @@ class Runner:
             if sub.is_dir():
                 atomic.remove_stale_temporaries(sub)
         self.case_hash, self.case_text = self._case()
+        self._copy_case(directory)
         resumed_from = None
         warnings = []
         if resume:
