@@ -26,6 +26,24 @@ class RunReadError(GranumError, FileNotFoundError):
     """A run folder, or a part of it a reader asked for, is missing or unreadable."""
 
 
+def empty_mesh(path: Path):
+    """The frame of a moment without particles (a factory-fed run's first frame) as a mesh of
+    zero points with its empty fields, which meshio cannot read (it concatenates no blocks);
+    None when the file's grid is not empty."""
+    import meshio
+
+    piece = next(ElementTree.parse(path).getroot().iter("Piece"), None)
+    if piece is None or piece.get("NumberOfPoints") != "0":
+        return None
+    fields = {}
+    for group in piece.iter("PointData"):
+        for array in group.iter("DataArray"):
+            components = int(array.get("NumberOfComponents", "1"))
+            shape = (0,) if components == 1 else (0, components)
+            fields[array.get("Name")] = np.zeros(shape, dtype=np.dtype(array.get("type").lower()))
+    return meshio.Mesh(np.zeros((0, 3)), [], point_data=fields)
+
+
 class Frame:
     """One frame of a series: ``time`` (s), ``step``, ``index`` in the series, ``path``; its
     arrays are read on first use. ``frame["name"]`` is any field by name (point data, then
@@ -44,6 +62,11 @@ class Frame:
 
         try:
             return meshio.read(self.path)
+        except ValueError:
+            empty = empty_mesh(self.path)
+            if empty is None:
+                raise
+            return empty
         except FileNotFoundError:
             raise RunReadError(
                 f"{self.path} is listed in {self.series.index_path.name} but is gone: the run "
@@ -136,6 +159,14 @@ class WallFrame(Frame):
     @property
     def wall(self) -> np.ndarray:
         return self["wall"]
+
+    @property
+    def force(self) -> np.ndarray:
+        return self["force"]
+
+    @property
+    def torque(self) -> np.ndarray:
+        return self["torque"]
 
     def surface(self, wall: int) -> tuple[np.ndarray, np.ndarray]:
         """Vertices and triangles (re-indexed) of wall number ``wall``."""

@@ -148,8 +148,11 @@ class Run:
     def _read_series(self, path):
         import pandas
 
-        # round_trip: the floats written with repr() come back to the last bit
-        return pandas.read_csv(path, float_precision="round_trip")
+        # the floats were written with repr(): read them back to the last bit (pandas 3 does
+        # by default and deprecates the option)
+        exact = {} if int(pandas.__version__.split(".")[0]) >= 3 else {
+            "float_precision": "round_trip"}
+        return pandas.read_csv(path, **exact)
 
     @property
     def series(self):
@@ -263,8 +266,9 @@ def open_run(folder) -> Run:
                            "CASE --out FOLDER)")
     names, prefixes = run_folder._names()
     expected = [*names, CASE_COPY, SERIES_META]
-    if not run_folder.earlier_run_files(folder) and not any(
-            (folder / name).is_file() for name in expected):
+    # a frame folder without frames: a run that has not written its first frame yet
+    if not any((folder / name).is_file() for name in expected) and not any(
+            (folder / prefix).is_dir() for prefix in prefixes):
         raise RunReadError(f"{folder} is not a granum run folder: it holds none of "
                            f"{', '.join(dict.fromkeys(expected))} (nor frames under "
                            f"{', '.join(p + '/' for p in prefixes)})")

@@ -149,3 +149,25 @@ def test_tracks_follow_ids_through_reordered_frames(conveyor):
     assert np.all(radius.fields["radius"] == RADIUS)
     with pytest.raises(ConfigurationError, match=r"tracks\.ids"):
         tracks(conveyor, [3, 12345])
+
+
+def test_a_first_frame_without_particles(tmp_path):
+    """A factory-fed run starts empty: two beads inserted at frame 1 (t = 0.01 s, z = 0.015 m)
+    fall at 1 m/s through z = 0, frames 0.01 s apart: both cross at t = 0.025 s, between frames
+    2 and 3, and are first seen below it at frame 3 (t = 0.03 s)."""
+    writer = FrameWriter(tmp_path)
+    writer.write(0, 0.0, np.zeros(0, dtype=np.int64), np.zeros((0, 3)), np.zeros((0, 3)))
+    for k in range(1, 5):
+        z = 0.015 - 0.01 * (k - 1)
+        writer.write(k, 0.01 * k, [7, 8], [[0, 0, z], [0.01, 0, z]], [[0, 0, -1.0]] * 2,
+                     RADIUS)
+    run = gr.open_run(tmp_path)
+    flow = plane_mass_flow(run, (0, 0, 0), (0, 0, -1), density=DENSITY)
+    assert flow.forward_count.tolist() == [0, 0, 2, 0]
+    assert np.allclose(plane_crossings(run, (0, 0, 0), (0, 0, -1), density=DENSITY).time,
+                       0.025, rtol=0, atol=1e-12)
+    below = residence_times(run, gr.BoxRegion((-1, -1, -1), (1, 1, 0)))
+    assert np.allclose(below.entry, 0.03) and np.all(np.isnan(below.exit))
+    region = region_mass_flow(run, gr.BoxRegion((-1, -1, 0), (1, 1, 1)), density=DENSITY)
+    assert np.allclose(region.entered_mass / MASS, [2, 0, 0, 0], rtol=1e-12)
+    assert tracks(run, [7]).present[0].tolist() == [False, True, True, True, True]

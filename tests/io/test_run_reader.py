@@ -1,0 +1,153 @@
+"""granum.open_run: a run folder read back equals the simulation's own arrays; a run in
+progress can be followed; a folder that is no run is named as such."""
+
+import json
+import math
+
+import numpy as np
+import pytest
+
+import granum as gr
+from granum.case import case_hash
+from granum.io.frame_reader import RunReadError
+from granum.io.vtk_contacts import contact_pairs
+from tests.analysis.synthetic import FrameWriter
+from tests.case_helpers import small_case
+
+
+@pytest.fixture(scope="module")
+def finished(tmp_path_factory):
+    out = tmp_path_factory.mktemp("run")
+    sim = gr.Simulation.from_case(small_case(run={"steps": 600}))
+    summary = gr.Runner(sim, out, progress=None).run()
+    return sim, out, summary
+
+
+def test_particle_frames_are_the_simulation_arrays(finished):
+    sim, out, _ = finished
+    run = gr.open_run(out)
+    frames = run.frames
+    assert len(frames) == 4 and frames.steps.tolist() == [0, 200, 400, 600]
+    assert frames.times[-1] == sim.time
+    last = frames[-1]
+    s = sim.particles
+    assert last.step == 600 and last is frames.at(sim.time) and frames[3] is last
+    assert np.array_equal(last.position, s.position)
+    assert np.array_equal(last.velocity, s.velocity)
+    assert np.array_equal(last.radius, s.radius)
+    assert np.array_equal(last.ids, s.ids)
+    assert np.array_equal(last["angular_velocity"], s.angular_velocity)
+    assert np.array_equal(last.force, s.force)
+    # mass from the case's densities × sphere volume: float rounding only
+    assert np.allclose(last.mass, s.mass, rtol=1e-13, atol=0)
+    assert {"id", "radius", "velocity", "material"} <= set(last.fields)
+    assert frames.at(0.6 * sim.time).step == 400  # nearest frame by time
+    assert [f.step for f in frames] == [0, 200, 400, 600]
+    with pytest.raises(IndexError, match="lists 4 frames"):
+        frames[4]
+    with pytest.raises(KeyError, match="no field 'pressure'"):
+        last["pressure"]
+
+
+def test_series_units_wall_loads_case_and_summary(finished):
+    sim, out, summary = finished
+    run = gr.open_run(out)
+    series = run.series
+    assert series["step"].tolist() == list(range(0, 601, 50))
+    final = series.iloc[-1]
+    assert final["time"] == sim.time and final["kinetic_energy"] == sim.kinetic_energy
+    assert run.units["kinetic_energy"] == "J" and run.units["time"] == "s"
+    assert series.attrs["units"]["mass_in_domain"] == "kg"
+    labels = [w["label"] for w in summary["final"]["walls"]]
+    assert run.wall_labels == labels
+    loads = run.wall_loads
+    for label, wall in zip(labels, sim.walls, strict=True):
+        table = loads[label]
+        assert list(table.columns) == ["time", "step", "force_x", "force_y", "force_z",
+                                       "torque_x", "torque_y", "torque_z"]
+        assert np.array_equal(table.iloc[-1][["force_x", "force_y", "force_z"]].to_numpy(),
+                              np.asarray(wall.force))
+        assert table.attrs["units"]["torque_z"] == "N·m"
+    walls = run.wall_frames[-1]
+    for index, wall in enumerate(sim.walls):
+        assert np.array_equal(walls.force[walls.wall == index][0], wall.force)
+    floor = next(i for i, w in enumerate(sim.walls) if getattr(w, "normal", [0, 0, 0])[2] == 1)
+    points, triangles = walls.surface(floor)
+    assert np.allclose(points[:, 2], 0.0) and triangles.max() < len(points)
+    # the case: the copy the run wrote is the case it ran (same physics hash as the summary)
+    assert case_hash(run.case) == summary["case_hash"]
+    assert run.materials == ["soybean", "steel"]
+    assert run.summary == json.loads((out / "summary.json").read_text())
+
+
+def test_contact_frames_are_the_simulation_contacts(finished):
+    sim, out, _ = finished
+    contacts = gr.open_run(out).contacts
+    assert contacts.steps.tolist() == [0, 300, 600]
+    last = contacts[-1]
+    first, second, overlap, _ = contact_pairs(sim)
+    ids = sim.particles.ids
+    assert last.count == len(first) > 0
+    assert {tuple(p) for p in last.pairs} == set(zip(ids[first], ids[second], strict=True))
+    assert np.allclose(np.sort(last["overlap"]), np.sort(overlap), rtol=1e-12, atol=0)
+    assert last.normal_force.shape == (last.count,)
+
+
+def test_the_case_comes_from_the_checkpoint_without_the_copy(finished, tmp_path):
+    _, out, summary = finished
+    import shutil
+
+    folder = tmp_path / "old"
+    shutil.copytree(out, folder)
+    (folder / "case.yaml").unlink()
+    run = gr.open_run(folder)
+    assert case_hash(run.case) == summary["case_hash"]
+    (folder / "checkpoint.h5").unlink()
+    with pytest.raises(RunReadError, match="no case.yaml"):
+        _ = run.case
+
+
+def test_a_run_in_progress_is_followed(tmp_path):
+    """Frames and the series are read again when their files change; the units come from
+    series.meta.json when the run wrote one, else granum's own column units."""
+    writer = FrameWriter(tmp_path)
+    run = gr.open_run(tmp_path)
+    # a factory-fed run's first frame holds no particle (meshio cannot read such a file)
+    writer.write(0, 0.0, np.zeros(0, dtype=np.int64), np.zeros((0, 3)), np.zeros((0, 3)))
+    writer.write(1, 0.1, [1, 2], np.full((2, 3), 0.1), np.zeros((2, 3)))
+    frames = run.frames
+    assert len(frames) == 2
+    empty = frames[0]
+    assert len(empty) == 0 and empty.position.shape == (0, 3)
+    assert empty.velocity.shape == (0, 3) and empty.ids.dtype == np.int64
+    seen = [f.step for f in frames]
+    writer.write(2, 0.2, [1, 2, 3], np.ones((3, 3)), np.zeros((3, 3)))
+    assert seen == [0, 1] and len(frames) == 3 and len(frames[-1].ids) == 3
+    assert math.isclose(frames.at(0.19).time, 0.2)
+    with pytest.raises(RunReadError, match="no series.csv.*series_csv"):
+        _ = run.series
+    (tmp_path / "series.csv").write_text("time,step,hopper_force_z\n0.0,0,1.5\n")
+    assert run.units == {"time": "s", "step": "", "hopper_force_z": "N"}
+    assert run.wall_loads["hopper"]["force_z"].tolist() == [1.5]
+    (tmp_path / "series.csv").write_text("time,step,hopper_force_z,outlet_rate\n"
+                                         "0.0,0,1.5,0\n0.1,1,2.5,0.25\n")
+    (tmp_path / "series.meta.json").write_text(json.dumps({"columns": {
+        "outlet_rate": {"unit": "kg/s", "description": "mass leaving the outlet per second"},
+        "hopper_force_z": {"unit": "N", "description": "z force on the hopper"}}}))
+    assert run.series["hopper_force_z"].tolist() == [1.5, 2.5]
+    assert run.units["outlet_rate"] == "kg/s" and run.units["time"] == "s"
+    assert run.descriptions["outlet_rate"].startswith("mass leaving")
+    with pytest.raises(RunReadError, match="summary.json.*when the run ends"):
+        _ = run.summary
+    with pytest.raises(RunReadError, match="no walls.pvd"):
+        len(run.wall_frames)
+
+
+def test_a_folder_that_is_no_run_is_refused(tmp_path):
+    with pytest.raises(RunReadError, match="does not exist"):
+        gr.open_run(tmp_path / "nowhere")
+    (tmp_path / "notes.txt").write_text("mine")
+    with pytest.raises(RunReadError, match="not a granum run folder.*summary.json.*series.csv"):
+        gr.open_run(tmp_path)
+    with pytest.raises(RunReadError, match="is a file"):
+        gr.open_run(tmp_path / "notes.txt")
