@@ -151,3 +151,57 @@ def test_a_folder_that_is_no_run_is_refused(tmp_path):
         gr.open_run(tmp_path)
     with pytest.raises(RunReadError, match="is a file"):
         gr.open_run(tmp_path / "notes.txt")
+
+
+def test_beads_falling_freely_cross_a_plane_when_galileo_says(tmp_path):
+    """Five beads, 1 cm apart sideways (no contact), dropped from rest at z₀ = 0.10 … 0.14 m
+    fall through the plane z = 0.05 m at t = √(2 (z₀ - 0.05) / g) and into an outlet below
+    z = 0.03 m, which deletes them. Read back from the frames: every bead crosses once,
+    downwards, when free fall says, and the outlet deleted what crossed.
+
+    Tolerance: crossing times are interpolated linearly between frames Δ = 5 ms apart; under
+    constant acceleration the interpolated position is off by at most g Δ²/8 = 31 µm, i.e.
+    31 µs at the ≥ 1 m/s of the crossing, plus up to one time step (≈ 10 µs) of the
+    integrator's start: 1e-4 s."""
+    g = 9.81
+    z0 = np.array([0.10, 0.11, 0.12, 0.13, 0.14])
+    case = small_case(
+        domain={"lower": [0, 0, -0.05], "upper": [0.06, 0.02, 0.2]}, walls=[],
+        gravity=[0, 0, -g],
+        particles=[{"type": "explicit", "radius": 2e-3, "material": "soybean",
+                    "position": [[0.01 * (i + 1), 0.01, z] for i, z in enumerate(z0)]}],
+        outlets=[{"region": {"region": "box", "lower": [0, 0, -0.05],
+                             "upper": [0.06, 0.02, 0.03]}, "interval": 0.001}],
+        run={"until": 0.2}, outputs=[{"type": "particles_vtk", "every": 0.005}])
+    sim = gr.Simulation.from_case(case)
+    gr.Runner(sim, tmp_path, progress=None).run()
+    run = gr.open_run(tmp_path)
+    crossings = gr.analysis.plane_crossings(run, (0, 0, 0.05), (0, 0, -1))
+    assert np.all(crossings.direction == 1) and sorted(crossings.ids) == [0, 1, 2, 3, 4]
+    order = np.argsort(crossings.ids)
+    expected = np.sqrt(2 * (z0 - 0.05) / g)
+    error = np.abs(crossings.time[order] - expected)
+    assert np.all(error < 1e-4)
+    outlet = sim._outlets[0]
+    assert outlet.count == 5 and len(run.frames[-1]) == 0
+    # masses from the case's density × sphere volume equal the engine's (rounding only)
+    assert math.isclose(crossings.mass.sum(), outlet.mass, rel_tol=1e-12)
+
+
+def test_the_reading_example_runs_on_a_run_and_explains_a_folder_that_is_none(finished, capsys,
+                                                                               tmp_path):
+    import sys
+
+    from tests.case_helpers import ROOT
+
+    sys.path.insert(0, str(ROOT / "examples"))
+    try:
+        import read_run
+    finally:
+        sys.path.remove(str(ROOT / "examples"))
+    _, out, _ = finished
+    assert read_run.main([str(out)]) == 0
+    printed = capsys.readouterr().out
+    assert "4 particle frames" in printed and "kinetic_energy   [J]" in printed
+    assert read_run.main([str(tmp_path)]) == 1
+    assert "not a granum run folder" in capsys.readouterr().err
