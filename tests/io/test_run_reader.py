@@ -205,3 +205,31 @@ def test_the_reading_example_runs_on_a_run_and_explains_a_folder_that_is_none(fi
     assert "4 particle frames" in printed and "kinetic_energy   [J]" in printed
     assert read_run.main([str(tmp_path)]) == 1
     assert "not a granum run folder" in capsys.readouterr().err
+
+
+def test_the_reading_page_names_only_what_exists():
+    """docs/examples/reading_a_run.md runs on a 5-minute hopper run, too long for the suite:
+    here its Python cells compile and every reader and analysis name they use exists (the
+    calls themselves run in examples/read_run.py, tested above)."""
+    import re
+
+    from granum.io.frame_reader import ContactFrame, FrameSeries, ParticleFrame, WallFrame
+    from granum.io.run_reader import Run
+    from tests.case_helpers import ROOT
+
+    page = (ROOT / "docs" / "examples" / "reading_a_run.md").read_text()
+    cells = re.findall(r"```python\n(.*?)```", page, flags=re.S)
+    assert len(cells) >= 8
+    for cell in cells:
+        compile(cell, "reading_a_run.md", "exec")
+    owners = {"run": [Run], "frame": [ParticleFrame, WallFrame], "frames": [FrameSeries],
+              "contacts": [ContactFrame], "analysis": [gr.analysis], "gr": [gr],
+              "visits": [gr.analysis.ResidenceResult], "track": [gr.analysis.Tracks],
+              "flow": [gr.analysis.PlaneFlow], "result": [gr.analysis.SpacingResult]}
+    code = [re.sub(r"#.*", "", cell) for cell in cells]  # comments name files (contacts.pvd)
+    spans = [span for span in re.findall(r"`([^`\n]+)`", page)
+             if not re.search(r"\.(pvd|json|yaml|csv|h5|py|md)\b", span)]
+    for owner, name in re.findall(r"\b(\w+)\.(\w+)", "\n".join(code + spans)):
+        if owner in owners:
+            assert any(hasattr(o, name) or name in getattr(o, "__dataclass_fields__", {})
+                       for o in owners[owner]), f"{owner}.{name}"
