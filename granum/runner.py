@@ -223,7 +223,6 @@ class Runner:
             if sub.is_dir():
                 atomic.remove_stale_temporaries(sub)
         self.case_hash, self.case_text = self._case()
-        self._copy_case(directory)
         resumed_from = None
         warnings = []
         if resume:
@@ -236,6 +235,7 @@ class Runner:
                     f"for bit (pass --threads {snapshot['threads']} for that)")
         else:
             sim.prepare()
+        self._copy_case(directory)  # once the checkpoint is known to be this case's
         dt = sim._dt
         target = int(self.steps) if self.steps is not None else int(round(self.until / dt))
         writers: list[Writer] = list(getattr(sim, "outputs", []))

@@ -245,6 +245,7 @@ class FrameSeries:
                     entries.append((float(entry.get("timestep")), step, name))
             entries.sort(key=lambda e: e[1])
             self._entries, self._stamp = entries, stamp
+            self._frames.clear()  # a resumed run rewrites frames under the same names
         return self._entries
 
     def _frame(self, index: int, entry) -> Frame:
@@ -270,12 +271,15 @@ class FrameSeries:
     def steps(self) -> np.ndarray:
         return np.array([e[1] for e in self._read()], dtype=np.int64)
 
-    def __getitem__(self, index: int) -> Frame:
+    def __getitem__(self, index):
+        """A frame by index, or a list of frames by slice (``run.frames[::10]``)."""
         entries = self._read()
         n = len(entries)
+        if isinstance(index, slice):
+            return [self._frame(k, entries[k]) for k in range(*index.indices(n))]
         if not isinstance(index, (int, np.integer)):
-            raise TypeError(f"frames are indexed by a whole number, not {index!r} (use "
-                            ".at(time) for a time)")
+            raise TypeError(f"frames are indexed by a whole number or a slice, not {index!r} "
+                            "(use .at(time) for a time)")
         if not -n <= index < n:
             raise IndexError(f"frame {index} of {self.index_path.name}, which lists {n} "
                              f"frame{'s' * (n != 1)} (0 … {n - 1})")

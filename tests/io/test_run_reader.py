@@ -123,6 +123,7 @@ def test_a_run_in_progress_is_followed(tmp_path):
     seen = [f.step for f in frames]
     writer.write(2, 0.2, [1, 2, 3], np.ones((3, 3)), np.zeros((3, 3)))
     assert seen == [0, 1] and len(frames) == 3 and len(frames[-1].ids) == 3
+    assert [f.step for f in frames[::2]] == [0, 2] and frames[-2].step == 1
     assert math.isclose(frames.at(0.19).time, 0.2)
     with pytest.raises(RunReadError, match="no series.csv.*series_csv"):
         _ = run.series
@@ -233,3 +234,19 @@ def test_the_reading_page_names_only_what_exists():
         if owner in owners:
             assert any(hasattr(o, name) or name in getattr(o, "__dataclass_fields__", {})
                        for o in owners[owner]), f"{owner}.{name}"
+
+
+def test_a_resume_with_another_case_keeps_the_runs_case_copy(tmp_path):
+    """The copy of the case is written once the checkpoint is known to be this case's: a
+    refused resume leaves the earlier run's case.yaml as it was."""
+    from granum.io.checkpoint import CheckpointError
+
+    case = small_case(run={"steps": 20}, outputs=[{"type": "checkpoint", "every_steps": 10}])
+    gr.Runner(gr.Simulation.from_case(case), tmp_path, progress=None).run()
+    before = (tmp_path / "case.yaml").read_bytes()
+    other = gr.Simulation.from_case(small_case(run={"steps": 40}, seed=12,
+                                               outputs=case["outputs"]))
+    with pytest.raises(CheckpointError, match="another case"):
+        gr.Runner(other, tmp_path, progress=None).run(resume=True)
+    assert (tmp_path / "case.yaml").read_bytes() == before
+    assert case_hash(gr.open_run(tmp_path).case) == case_hash(case)
