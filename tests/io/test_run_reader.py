@@ -250,3 +250,16 @@ def test_a_resume_with_another_case_keeps_the_runs_case_copy(tmp_path):
         gr.Runner(other, tmp_path, progress=None).run(resume=True)
     assert (tmp_path / "case.yaml").read_bytes() == before
     assert case_hash(gr.open_run(tmp_path).case) == case_hash(case)
+
+
+def test_a_contact_frame_without_contacts_has_none(tmp_path):
+    """The contact writer marks a moment without contacts with one vertex cell (meshio cannot
+    read a grid without cells): the reader counts no contact."""
+    case = small_case(walls=[], run={"steps": 1},
+                      particles=[{"type": "explicit", "radius": 2e-3, "material": "soybean",
+                                  "position": [[0.01, 0.01, 0.03], [0.03, 0.03, 0.03]]}],
+                      outputs=[{"type": "contacts_vtk", "every_steps": 1}])
+    gr.Runner(gr.Simulation.from_case(case), tmp_path, progress=None).run()
+    frame = gr.open_run(tmp_path).contacts[0]
+    assert frame.count == 0 and frame.pairs.shape == (0, 2)
+    assert frame["normal_force"].shape == (0,)
