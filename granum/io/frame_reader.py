@@ -5,7 +5,7 @@ A series is ``<prefix>.pvd`` listing ``<prefix>/<prefix>_<10-digit step>.vtu`` f
 modification time), so a series of a run still in progress grows as the run writes; a frame the
 index lists is complete, because both the frame and the index are written under a temporary name
 and renamed (:mod:`granum.io.atomic`). A frame is read (with meshio) only when one of its arrays
-is asked for, and kept once read.
+is asked for; the last few frames read are kept (a 50,000-particle frame holds ~5 MB).
 """
 
 from __future__ import annotations
@@ -71,7 +71,7 @@ class Frame:
             raise RunReadError(
                 f"{self.path} is listed in {self.series.index_path.name} but is gone: the run "
                 "was resumed from an earlier checkpoint and rewrote its frames after it; read "
-                "the series again (run.particles[...] re-reads the index)") from None
+                "the series again (run.frames[...] re-reads the index)") from None
 
     @property
     def fields(self) -> list[str]:
