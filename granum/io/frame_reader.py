@@ -90,6 +90,16 @@ class Frame:
     def points(self) -> np.ndarray:
         return np.asarray(self.mesh.points)
 
+    def names(self, kind: str) -> dict[int, str]:
+        """``{index: name}`` from the frame's field data ``<kind>:<name>`` arrays holding an
+        index (the writers name walls and materials so: ``wall:hopper`` → 0); empty without."""
+        out = {}
+        for key, value in self.mesh.field_data.items():
+            prefix, _, name = key.partition(":")
+            if prefix == kind and name and np.size(value) >= 1:
+                out[int(np.asarray(value).reshape(-1)[0])] = name
+        return dict(sorted(out.items()))
+
     def __repr__(self):
         return f"{type(self).__name__}(index={self.index}, step={self.step}, time={self.time!r})"
 
@@ -168,8 +178,20 @@ class WallFrame(Frame):
     def torque(self) -> np.ndarray:
         return self["torque"]
 
-    def surface(self, wall: int) -> tuple[np.ndarray, np.ndarray]:
-        """Vertices and triangles (re-indexed) of wall number ``wall``."""
+    @property
+    def labels(self) -> dict[int, str]:
+        """``{wall index: label}`` as series.csv names the walls (when the frame says)."""
+        return self.names("wall")
+
+    def surface(self, wall) -> tuple[np.ndarray, np.ndarray]:
+        """Vertices and triangles (re-indexed) of wall number ``wall``, or of the wall with
+        that label."""
+        if isinstance(wall, str):
+            index = {name: k for k, name in self.labels.items()}.get(wall)
+            if index is None:
+                raise KeyError(f"{self.path.name} has no wall labelled {wall!r}; it has "
+                               f"{sorted(self.labels.values())}")
+            wall = index
         faces = self.triangles[self.wall == wall]
         used, inverse = np.unique(faces, return_inverse=True)
         return self.points[used], inverse.reshape(faces.shape)
@@ -177,9 +199,11 @@ class WallFrame(Frame):
 
 class ContactFrame(Frame):
     """Contacts at one output step, one row per contact (``line`` cells): ``pairs`` (n, 2)
-    the particle ids of each contact, ``count``, and every cell field restricted to the
-    contacts by name (``frame["normal_force"]``, ``frame["overlap"]``, ...). A frame of a moment
-    without contacts has count 0 (its marker cell is left out)."""
+    the particle ids of each contact, ``count``, ``on_wall``, and every cell field restricted
+    to the contacts by name (``frame["normal_force"]``, ``frame["overlap"]``, and where the run
+    wrote them ``frame["force"]``, ``frame["tangential_force"]``, ``frame["wall"]``, ...);
+    ``names("material")`` / ``names("wall")`` map the index fields to names. A frame of a
+    moment without contacts has count 0 (its marker cell is left out)."""
 
     def _lines(self):
         return [k for k, b in enumerate(self.mesh.cells) if b.type == "line"]
@@ -205,6 +229,12 @@ class ContactFrame(Frame):
     @property
     def normal_force(self) -> np.ndarray:
         return self["normal_force"]
+
+    @property
+    def on_wall(self) -> np.ndarray:
+        """True for particle–wall contacts (``second`` = -1; their ``wall`` field says which),
+        False for particle pairs."""
+        return self["second"] < 0
 
     def __len__(self):
         return self.count

@@ -263,3 +263,52 @@ def test_a_contact_frame_without_contacts_has_none(tmp_path):
     frame = gr.open_run(tmp_path).contacts[0]
     assert frame.count == 0 and frame.pairs.shape == (0, 2)
     assert frame["normal_force"].shape == (0,)
+
+
+def test_names_walls_and_wall_contacts_from_the_frames_field_data(tmp_path):
+    """Writers name walls and materials as field data ``wall:<label>`` / ``material:<name>``
+    holding the index (meshio writes no strings); wall contacts have ``second`` = -1. Frames
+    written so (with meshio, as the writers do) read back by label."""
+    import meshio
+
+    from granum.io.pvd import TimeSeries, frame_name, write_mesh
+
+    (tmp_path / "walls").mkdir()
+    (tmp_path / "contacts").mkdir()
+    square = np.array([[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0], [0, 0, 1], [1, 0, 1.0]])
+    walls = meshio.Mesh(square, [("triangle", np.array([[0, 1, 2], [0, 2, 3], [0, 1, 5]]))],
+                        cell_data={"wall": [np.array([0, 0, 1])],
+                                   "force": [np.array([[0, 0, -1.0]] * 2 + [[0, 2.0, 0]])]},
+                        field_data={"wall:floor": np.array([0]), "wall:gate": np.array([1])})
+    contacts = meshio.Mesh(np.zeros((3, 3)), [("line", np.array([[0, 1], [0, 2]]))],
+                           cell_data={"first": [np.array([7, 7])], "second": [np.array([8, -1])],
+                                      "wall": [np.array([-1, 1])],
+                                      "normal_force": [np.array([0.5, 2.0])]},
+                           field_data={"material:soybean": np.array([0]),
+                                       "material:steel": np.array([1])})
+    for prefix, mesh in (("walls", walls), ("contacts", contacts)):
+        path = tmp_path / frame_name(prefix, 0)
+        write_mesh(path, mesh)
+        # meshio 5.3 writes no <FieldData> (it reads one): add it as the writers do
+        arrays = "".join(f'<DataArray type="Int64" Name="{name}" NumberOfTuples="1" '
+                         f'format="ascii">{int(value[0])}</DataArray>\n'
+                         for name, value in mesh.field_data.items())
+        text = path.read_text()
+        if "<FieldData>" not in text:
+            path.write_text(text.replace("<UnstructuredGrid>",
+                                         f"<UnstructuredGrid>\n<FieldData>\n{arrays}"
+                                         "</FieldData>", 1))
+        series = TimeSeries(tmp_path / f"{prefix}.pvd")
+        series.add(0.0, 0, frame_name(prefix, 0))
+    run = gr.open_run(tmp_path)
+    frame = run.wall_frames[0]
+    assert frame.labels == {0: "floor", 1: "gate"}
+    points, triangles = frame.surface("gate")
+    assert len(points) == 3 and triangles.tolist() == [[0, 1, 2]]
+    assert np.allclose(points, square[[0, 1, 5]])
+    with pytest.raises(KeyError, match="no wall labelled 'hopper'.*floor"):
+        frame.surface("hopper")
+    contact = run.contacts[0]
+    assert contact.on_wall.tolist() == [False, True]
+    assert contact["wall"][contact.on_wall].tolist() == [1]
+    assert contact.names("material") == {0: "soybean", 1: "steel"}
