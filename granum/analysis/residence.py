@@ -7,6 +7,10 @@ frame interval Δ and both are seen late by 0…Δ, so the duration has no bias 
 and an error under Δ. A visit under way at the first frame (``entered_before`` True) has an
 unknown start, one still under way at the last frame (``exit`` NaN) an unknown end: the
 statistics use the complete visits only.
+
+Cost: one (frames × particles ever seen) table of booleans — 62 frames × 2,000 beads of the
+hopper discharge is 124 kB; 1,000 frames × 1 million particles would be 1 GB (pass every n-th
+frame, ``run.frames[::n]``, for such runs).
 """
 
 from __future__ import annotations
