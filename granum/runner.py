@@ -235,9 +235,9 @@ class Runner:
                     f"for bit (pass --threads {snapshot['threads']} for that)")
         else:
             sim.prepare()
-        self._copy_case(directory)  # once the checkpoint is known to be this case's
         dt = sim._dt
         target = int(self.steps) if self.steps is not None else int(round(self.until / dt))
+        self._copy_case(directory)  # once the checkpoint is known to be this case's
         writers: list[Writer] = list(getattr(sim, "outputs", []))
         for w in writers:
             if isinstance(w, Checkpoint):
