@@ -87,9 +87,11 @@ def test_contact_frames_are_the_simulation_contacts(finished):
     last = contacts[-1]
     first, second, overlap, _ = contact_pairs(sim)
     ids = sim.particles.ids
-    assert last.count == len(first) > 0
-    assert {tuple(p) for p in last.pairs} == set(zip(ids[first], ids[second], strict=True))
-    assert np.allclose(np.sort(last["overlap"]), np.sort(overlap), rtol=1e-12, atol=0)
+    pair = ~last.on_wall  # particle pairs; particle-wall contacts where the writer adds them
+    assert pair.sum() == len(first) > 0
+    assert {tuple(p) for p in last.pairs[pair]} == set(zip(ids[first], ids[second],
+                                                          strict=True))
+    assert np.allclose(np.sort(last["overlap"][pair]), np.sort(overlap), rtol=1e-12, atol=0)
     assert last.normal_force.shape == (last.count,)
 
 
