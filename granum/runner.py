@@ -212,6 +212,15 @@ class Runner:
             data = sim.to_case()
         return case_hash(data), dump_case(data)
 
+    def _copy_case(self, directory: Path) -> None:
+        """``case.yaml``: the case as the run sees it, for :func:`granum.open_run` (not over
+        the user's own case file when it is run from inside its output folder)."""
+        copy = directory / "case.yaml"
+        if (self.case_path and copy.exists() and Path(self.case_path).exists()
+                and copy.samefile(self.case_path)):
+            return
+        atomic.write_text(copy, self.case_text)
+
     # -- signals --------------------------------------------------------------------------------
     def _on_signal(self, signum, frame):
         if self._interrupted:  # a second signal: stop now
@@ -275,6 +284,7 @@ class Runner:
         kernel_seconds = wallclock.perf_counter() - kernels_started
         dt = sim._dt
         target = int(self.steps) if self.steps is not None else int(round(self.until / dt))
+        self._copy_case(directory)  # once the checkpoint is known to be this case's
         writers: list[Writer] = list(getattr(sim, "outputs", []))
         for w in writers:
             if isinstance(w, Checkpoint):
