@@ -49,4 +49,9 @@ class FrameSeriesWriter(Writer):
         self.series.add(simulation.time, simulation.step, name)
 
     def files(self):
-        return [f"{self.prefix}.pvd"]
+        """The index, once it exists: a series that wrote no frame (a walls_vtk of a case
+        without walls) has no file to name in the run's file list."""
+        name = f"{self.prefix}.pvd"
+        if self.directory is not None and not (self.directory / name).is_file():
+            return []
+        return [name]

@@ -49,11 +49,15 @@ class TimeSeries:
 
 
 def write_mesh(path: Path, mesh) -> None:
-    """Write a meshio mesh as .vtu (binary, zlib-compressed) atomically."""
+    """Write a meshio mesh as .vtu (binary, zlib-compressed) atomically, with its field data
+    (:mod:`granum.io.vtu_fields`)."""
     import meshio
+
+    from .vtu_fields import insert_field_data
 
     with atomic.atomic_path(path) as temporary:
         meshio.write(temporary, mesh, file_format="vtu")
+        insert_field_data(temporary, mesh.field_data)  # meshio writes none
 
 
 def frame_name(prefix: str, step: int) -> str:
