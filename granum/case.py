@@ -371,6 +371,9 @@ class _PlaneSpec(_Spec):
     point: Vector3 = _field("a point on the plane (m)")
     normal: Vector3 = _field("normal pointing to the particle side (any length > 0)")
     material: str = _field("name of the wall's material")
+    label: str | None = _field("a name for outputs: series.csv columns and summary.json keys "
+                               "<label>_force_x, ...; letters, digits and _, unique among the "
+                               "walls; null: wall<index>_<kind>", None)
 
 
 class _CylinderSpec(_Spec):
@@ -385,6 +388,9 @@ class _CylinderSpec(_Spec):
     material: str = _field("name of the wall's material")
     inner: bool = _field("true: particles inside (a container, a drum); false: outside "
                          "(a shaft)", True)
+    label: str | None = _field("a name for outputs: series.csv columns and summary.json keys "
+                               "<label>_force_x, ...; letters, digits and _, unique among the "
+                               "walls; null: wall<index>_<kind>", None)
 
 
 class _BoxSpec(_Spec):
@@ -396,6 +402,9 @@ class _BoxSpec(_Spec):
     upper: Vector3 = _field("upper corner (m)")
     material: str = _field("name of the walls' material")
     open_top: bool = _field("leave out the top plane (z = upper)", False)
+    label: str | None = _field("a name for outputs: the planes are <label>_xmin, _xmax, _ymin, "
+                               "_ymax, _floor, _top (series.csv columns <label>_floor_force_z, "
+                               "...); letters, digits and _; null: wall<index>_plane", None)
 
 
 PlaneSpec = _with_motion(_PlaneSpec)
@@ -1567,12 +1576,13 @@ def _walls_from(spec, material, folder: Path, key: str = "") -> list:
 
     motion = make_motion(_motion_from(spec.motion))
     if spec.type == "plane":
-        made = [walls.PlaneWall(spec.point, spec.normal, material)]
+        made = [walls.PlaneWall(spec.point, spec.normal, material, label=spec.label)]
     elif spec.type == "cylinder":
         made = [walls.CylinderWall(spec.base, spec.axis, spec.radius, spec.length, material,
-                                   inner=spec.inner)]
+                                   inner=spec.inner, label=spec.label)]
     elif spec.type == "box":
-        made = walls.box_walls(spec.lower, spec.upper, material, open_top=spec.open_top)
+        made = walls.box_walls(spec.lower, spec.upper, material, open_top=spec.open_top,
+                               label=spec.label)
     else:
         made = [walls.MeshWall(_mesh_from(spec.mesh, folder), material, motion=motion,
                                center=spec.center, torque_point=spec.torque_point,
@@ -1766,10 +1776,11 @@ def _box_at(walls, start):
     if not np.all(upper > lower):
         return None
     for open_top in (False, True):
-        expected = box_walls(lower, upper, first.material, open_top=open_top)
+        expected = box_walls(lower, upper, first.material, open_top=open_top,
+                             label=getattr(first, "box_label", None))
         chunk = walls[start:start + len(expected)]
         if len(chunk) == len(expected) and all(
-                isinstance(w, PlaneWall) and w.material == e.material and
+                isinstance(w, PlaneWall) and w.material == e.material and w.label == e.label and
                 np.array_equal(w.point, e.point) and np.array_equal(w.normal, e.normal)
                 and w.motion is first.motion and (w.motion is not None or (
                     np.array_equal(w.velocity, first.velocity)
@@ -1849,6 +1860,8 @@ def _walls_to_case(simulation) -> list[dict]:
             entry = {"type": "box", "lower": lower, "upper": upper, "material": material.name}
             if open_top:
                 entry["open_top"] = True
+            if getattr(wall, "box_label", None):
+                entry["label"] = wall.box_label
         elif isinstance(wall, PlaneWall):
             entry = {"type": "plane", "point": wall.point, "normal": wall.normal,
                      "material": wall.material.name}
@@ -1876,6 +1889,8 @@ def _walls_to_case(simulation) -> list[dict]:
                                                    "form"))
             index += 1
             continue
+        if isinstance(wall, PlaneWall | CylinderWall) and box is None and wall.label:
+            entry["label"] = wall.label
         try:
             motion = motion_to_case(wall.motion)
         except TypeError as error:

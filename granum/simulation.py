@@ -240,6 +240,14 @@ class Simulation:
         if not isinstance(wall, Wall):
             raise ConfigurationError("wall", wall, "a granum wall (PlaneWall, CylinderWall, ...)")
         self._material_index(wall.material)
+        # outputs name walls by label (series.csv columns): two walls may not share a name
+        index = len(self.walls)
+        name = wall.output_name(index)
+        for other, existing in enumerate(self.walls):
+            if existing.output_name(other) == name:
+                raise ConfigurationError(f"{wall.key(index)}.label", wall.label,
+                                         f"a name no other wall has: {existing.key(other)} is "
+                                         f"already named {name!r} in the outputs")
         self.walls.append(wall)
         self._prepared = False
         return wall

@@ -14,6 +14,10 @@ def mass_in_domain(simulation) -> float:
 
 
 def wall_label(index: int, wall) -> str:
+    """The prefix of a wall's columns and keys (``hopper`` → ``hopper_force_x``): its label,
+    else ``wall<index>_<kind>`` (:meth:`granum.walls.base.Wall.output_name`)."""
+    if hasattr(wall, "output_name"):
+        return wall.output_name(index)
     return f"wall{index}_{getattr(wall, 'name', 'wall') or 'wall'}"
 
 

@@ -13,12 +13,14 @@ class CylinderWall(Wall):
 
     ``inner=True``: particles are inside (a container, a drum); ``inner=False``: outside
     (a shaft, a post). The rims are not contact features; close the ends with planes.
+    ``label``: a name for outputs (:class:`granum.walls.base.Wall`).
     """
 
     kind = WALL_CYLINDER
     name = "cylinder"
 
-    def __init__(self, base, axis, radius, length, material, inner=True):
+    def __init__(self, base, axis, radius, length, material, inner=True,
+                 label: str | None = None):
         self.base = point("cylinder.base", base)
         self.axis = unit_vector("cylinder.axis", axis)
         self.radius = require_positive("cylinder.radius", radius, "m")
@@ -26,7 +28,7 @@ class CylinderWall(Wall):
         if not isinstance(inner, bool):
             raise ConfigurationError("cylinder.inner", inner, "true or false")
         self.inner = inner
-        super().__init__(material, self.base + 0.5 * self.length * self.axis)
+        super().__init__(material, self.base + 0.5 * self.length * self.axis, label)
 
     def _fill_geometry(self, row):
         row[0:3] = self.base

@@ -283,9 +283,8 @@ class MeshWall(Wall):
                           "oppositely); contact is two-sided so forces are unaffected, but pass "
                           "repair=True to fix the winding for output", MeshWarning, stacklevel=2)
         self.mesh = mesh
-        self.label = label
         centre = mesh.centroid() if center is None else point("mesh.center", center)
-        super().__init__(material, centre)
+        super().__init__(material, centre, label)
         self.torque_point = (self.center.copy() if torque_point is None
                              else point("mesh.torque_point", torque_point))
         if motion is not None:
