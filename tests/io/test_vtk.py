@@ -79,9 +79,11 @@ def test_contact_network_lines_and_normal_forces(run):
     mesh = meshio.read(sorted((out / "contacts").glob("*.vtu"))[-1])
     first, second, overlap, slots = contact_pairs(sim)
     assert len(first) > 0
-    lines = mesh.cells[0].data
+    pairs = len(first)  # the particle pairs come first, then the particle–wall contacts
+    lines = mesh.cells[0].data[:pairs]
     assert np.array_equal(lines, np.stack([first, second], axis=1))
-    force = mesh.cell_data["normal_force"][0]
+    assert np.all(mesh.cell_data["wall"][0][:pairs] == -1)
+    force = mesh.cell_data["normal_force"][0][:pairs]
     assert np.all(overlap > 0) and np.all(force >= 0)
     # Hertz with restitution damping, written out independently (granum/models/contact/hertz.py)
     s = sim.particles
