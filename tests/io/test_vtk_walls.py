@@ -117,3 +117,42 @@ def test_a_moving_plane_is_clipped_at_its_current_pose(tmp_path):
     # plane_polygon rounds its vertices to 1e-12 of the domain's 0.05 m to merge duplicates
     assert np.allclose(mesh.points[:, 2], 0.01 + 0.5 * sim.time, rtol=0, atol=1e-12 * 0.05)
     assert len(mesh.points) == 4  # the square cut of the domain
+
+
+def test_the_hopper_case_draws_its_labelled_meshes(tmp_path):
+    """examples/hopper_discharge.yaml (its walls: a mesh hopper and a mesh gate labelled
+    ``hopper`` and ``gate``), shortened to a few beads and steps: before this change its walls
+    folder stayed empty and series.csv said wall0_mesh, wall1_mesh."""
+    import csv
+
+    import yaml
+
+    from tests.case_helpers import ROOT
+
+    case = yaml.safe_load((ROOT / "examples" / "hopper_discharge.yaml").read_text())
+    case["contact"] = {"normal": "hertz", "tangential": "mindlin"}  # a kernel the suite has
+    for interaction in case["interactions"]:
+        interaction.pop("rolling_friction", None)
+    case.pop("factories")
+    case.pop("outlets")
+    case["threads"] = 1
+    case["particles"] = [{"type": "random", "lower": [-0.02, -0.02, 0.05],
+                          "upper": [0.02, 0.02, 0.08], "count": 10, "radius": 2e-3,
+                          "material": "glass"}]
+    case["run"] = {"steps": 20}
+    case["outputs"] = [{"type": "walls_vtk", "every_steps": 10},
+                       {"type": "series_csv", "every_steps": 10}]
+    sim = gr.Simulation.from_case(case)
+    summary = gr.Runner(sim, tmp_path, progress=None).run()
+    assert "walls.pvd" in summary["files"]
+    listed = frames(tmp_path)
+    assert [step for _, step, _ in listed] == [0, 10, 20]
+    mesh = meshio.read(tmp_path / listed[-1][2])
+    owner = mesh.cell_data["wall"][0]
+    assert np.count_nonzero(owner == 0) == len(sim.walls[0].mesh)
+    assert np.count_nonzero(owner == 1) == len(sim.walls[1].mesh)
+    assert set(mesh.field_data) == {"wall:hopper", "wall:gate"}
+    with open(tmp_path / "series.csv", newline="") as file:
+        header = next(csv.reader(file))
+    assert "hopper_force_z" in header and "gate_torque_x" in header
+    assert not [column for column in header if column.startswith("wall")]
