@@ -277,7 +277,10 @@ _ARGUMENTS: dict[str, dict[str, tuple]] = {
                                                    "center"),
                   "repair": (bool, "drop degenerate and duplicated triangles and fix the "
                                    "winding instead of refusing the mesh"),
-                  "label": (str | None, "a name for output and messages")},
+                  "label": (str | None, "a name for outputs: series.csv columns and "
+                                        "summary.json keys <label>_force_x, ...; letters, "
+                                        "digits and _, unique among the walls; null: "
+                                        "wall<index>_mesh")},
 }
 
 
