@@ -150,23 +150,29 @@ def contact_forces(simulation, mat_a, mat_b, overlap, normal, velocity, radius_e
         if cohesion is not None:
             cohesion_props = _properties(simulation, cohesion, a, b)
             force_c = cohesion.force_function()
-        for c in np.flatnonzero((mat_a == a) & (mat_b == b)):
-            h = history[c]
-            args = (float(overlap[c]), float(rate[c]), float(radius_eff[c]),
-                    float(mass_eff[c]))
-            f, k, damping = force_n(*args, *normal_props,
-                                    *[float(x) for x in h[slots["normal"]]])[:3]
+        rows = np.flatnonzero((mat_a == a) & (mat_b == b))
+        # Python floats for the compiled law calls (numpy scalars cost a conversion each)
+        hn = history[rows][:, slots["normal"]].tolist()
+        ht = history[rows][:, slots["tangential"]].tolist() if tangential is not None else None
+        hc = history[rows][:, slots["cohesion"]].tolist() if cohesion is not None else None
+        columns = zip(overlap[rows].tolist(), rate[rows].tolist(), radius_eff[rows].tolist(),
+                      mass_eff[rows].tolist(), normal[rows].tolist(),
+                      tangential_velocity[rows].tolist(), strict=True)
+        normal_out = []
+        tangential_out = []
+        for q, (d, v_n, r, m, n, v) in enumerate(columns):
+            f, k, damping = force_n(d, v_n, r, m, *normal_props, *hn[q])[:3]
             if tangential is not None:
-                n, v = normal[c], tangential_velocity[c]
                 # dt = 0: the spring the step left is not advanced again
-                ft[c] = force_t(float(n[0]), float(n[1]), float(n[2]), float(v[0]),
-                                float(v[1]), float(v[2]), args[0], f, k, damping, args[2],
-                                args[3], 0.0, *tangential_props,
-                                *[float(x) for x in h[slots["tangential"]]])[:3]
+                tangential_out.append(force_t(n[0], n[1], n[2], v[0], v[1], v[2], d, f, k,
+                                              damping, r, m, 0.0, *tangential_props,
+                                              *ht[q])[:3])
             if cohesion is not None:
-                f += force_c(*args, 0.0, *cohesion_props,
-                             *[float(x) for x in h[slots["cohesion"]]])[0]
-            fn[c] = f
+                f += force_c(d, v_n, r, m, 0.0, *cohesion_props, *hc[q])[0]
+            normal_out.append(f)
+        fn[rows] = normal_out
+        if tangential is not None and rows.size:
+            ft[rows] = tangential_out
     return fn, ft
 
 
