@@ -12,7 +12,9 @@ materials:
   - {name: soybean, density: 1200.0, youngs_modulus: 2.6e+7, poisson_ratio: 0.25}
   - {name: steel, density: 7850.0, youngs_modulus: 2.0e+11, poisson_ratio: 0.3}
 interactions:
-  - {first: soybean, second: steel, restitution: 0.6, friction: 0.30, rolling_friction: 0.05}
+  # no rolling friction: the case has no rolling law (an impact needs none), and a value no
+  # law reads is refused
+  - {first: soybean, second: steel, restitution: 0.6, friction: 0.30}
 walls:
   - {type: plane, point: [0.0, 0.0, 0.0], normal: [0.0, 0.0, 1.0], material: steel}
 particles:

@@ -8,10 +8,12 @@
 # modulus of 1.04 MPa; this case uses E = 2.6e7 Pa (G = 10.4 MPa), a scaled stiffness ten
 # times theirs (bulk behaviour of grains is insensitive to stiffness in this range, and the
 # Rayleigh time step stays large). Bean radius 3.3 mm +- 0.15 mm (diameter about 6.6 mm).
-# Rolling friction is recorded for the pair; it acts once a rolling law is chosen under contact.
+# The rolling friction acts through the elastic-plastic spring-dashpot rolling law (epsd, Ai et
+# al. 2011), as in the angle-of-repose validation (examples/_common.py): without a rolling law
+# it would have no effect, and granum refuses it.
 domain: {lower: [0.0, 0.0, 0.0], upper: [0.1, 0.1, 0.3]}
 gravity: [0.0, 0.0, -9.81]
-contact: {normal: hertz, tangential: mindlin}
+contact: {normal: hertz, tangential: mindlin, rolling: epsd}
 seed: 2010
 materials:
   - {name: soybean, density: 1200.0, youngs_modulus: 2.6e+7, poisson_ratio: 0.25}

@@ -5,7 +5,9 @@
 #
 # Soybean properties as in soybean_box.yaml (after Boac et al. 2010, Trans. ASABE
 # 53(4):1201-1216; stiffness scaled, see there).
+# Rolling friction acts through the epsd rolling law, as in soybean_box.yaml.
 domain: {lower: [0.0, 0.0, 0.0], upper: [0.1, 0.1, 0.25]}
+contact: {normal: hertz, tangential: mindlin, rolling: epsd}
 seed: 1895
 materials:
   - {name: soybean, density: 1200.0, youngs_modulus: 2.6e+7, poisson_ratio: 0.25}

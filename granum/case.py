@@ -165,11 +165,28 @@ class DefaultInteractionSpec(_Spec):
     """The rule for material pairs not listed under interactions
     (``sim.set_default_interaction``)."""
 
-    restitution: float = _field("coefficient of normal restitution", 0.5, gt=0.0, le=1.0)
-    friction: float = _field("Coulomb sliding friction coefficient", 0.5, ge=0.0,
-                             allow_inf_nan=False)
-    rolling_friction: float = _field("rolling friction coefficient (used by rolling laws)",
-                                     0.0, ge=0.0, allow_inf_nan=False)
+    restitution: float | None = _field("coefficient of normal restitution (dimensionless); "
+                                       "null: 0.5", None, gt=0.0, le=1.0)
+    friction: float | None = _field("Coulomb sliding friction coefficient (dimensionless); "
+                                    "null: 0.5", None, ge=0.0, allow_inf_nan=False)
+    rolling_friction: float | None = _field("rolling friction coefficient (dimensionless; read "
+                                            "by rolling laws only); null: 0", None, ge=0.0,
+                                            allow_inf_nan=False)
+
+
+_INTERACTION_VALUES = ("restitution", "friction", "rolling_friction")
+
+
+def _default_interaction(spec):
+    """The default :class:`granum.Interaction` of a validated case, with the values it gives
+    (the rest as ``Simulation.set_default_interaction`` leaves them)."""
+    from .materials import Interaction
+
+    d = spec.default_interaction or DefaultInteractionSpec()
+    given = {k: getattr(d, k) for k in _INTERACTION_VALUES if getattr(d, k) is not None}
+    base = Interaction()
+    return Interaction(**{k: given.get(k, getattr(base, k)) for k in _INTERACTION_VALUES},
+                       given=frozenset(given))
 
 
 # -- wall motion, mesh sources, regions, outlets: models made from the API's signatures -------
@@ -1288,6 +1305,7 @@ def _cross_check(spec, issues: list[Issue], folder: Path) -> None:
                                           f"already set by interactions[{seen_pairs[pair]}]"))
             seen_pairs.setdefault(pair, index)
         check_contact(f"{path}.contact", interaction.contact)
+    issues.extend(_unused_value_issues(spec, issues))
 
     for index, wall in enumerate(spec.walls):
         path = f"walls[{index}]"
@@ -1429,6 +1447,33 @@ def _cross_check(spec, issues: list[Issue], folder: Path) -> None:
                                                 f"written by outputs[{seen_types[output.type]}] "
                                                 "(each writer once)"))
         seen_types.setdefault(output.type, index)
+
+
+def _unused_value_issues(spec, issues) -> list[Issue]:
+    """Interaction values set in the case that no law of the pair's contact model reads
+    (``rolling_friction`` without a rolling law): refused, as ``Simulation`` refuses them
+    before a run (:mod:`granum.models.contact.usage`), rather than passed with no effect.
+    Skipped while a material or a law is refused (reported already)."""
+    from .materials import Interaction, Material
+    from .models.contact.usage import unused_settings
+
+    names = [m.name for m in spec.materials]
+    try:
+        materials = [Material(m.name, m.density, m.youngs_modulus, m.poisson_ratio)
+                     for m in spec.materials]
+        contact = _contact_from(spec.contact) or _contact_model_class()()
+        default = _default_interaction(spec)
+        listed = []
+        for i in spec.interactions:
+            values = {k: getattr(i, k) for k in ("restitution", "friction", "rolling_friction")}
+            listed.append((names.index(i.first), names.index(i.second), Interaction(
+                **{k: getattr(default, k) if v is None else v for k, v in values.items()},
+                contact=_contact_from(i.contact),
+                given={k for k, v in values.items() if v is not None})))
+    except (GranumError, ValueError):
+        return []
+    return [Issue(key, f"{_show(value)} is not allowed: {allowed}")
+            for key, value, allowed in unused_settings(materials, default, listed, contact)]
 
 
 def _rigid_particle_issues(spec) -> list[Issue]:
@@ -1986,15 +2031,18 @@ def simulation_to_case(simulation) -> dict:
                           "youngs_modulus": m.youngs_modulus,
                           "poisson_ratio": m.poisson_ratio} for m in simulation.materials]
     d = simulation.default_interaction
-    if (d.restitution, d.friction, d.rolling_friction) != (
-            Interaction().restitution, Interaction().friction, Interaction().rolling_friction):
-        case["default_interaction"] = {"restitution": d.restitution, "friction": d.friction,
-                                       "rolling_friction": d.rolling_friction}
+    values = ("restitution", "friction", "rolling_friction")
+    # the values given, and those that differ from where they would come from: a value written
+    # that was never set could be refused as read by no law
+    default = {k: getattr(d, k) for k in values
+               if k in d.given or getattr(d, k) != getattr(Interaction(), k)}
+    if default:
+        case["default_interaction"] = default
     interactions = []
     for (a, b), i in simulation._interactions.items():
         entry = {"first": simulation.materials[a].name, "second": simulation.materials[b].name,
-                 "restitution": i.restitution, "friction": i.friction,
-                 "rolling_friction": i.rolling_friction}
+                 **{k: getattr(i, k) for k in values
+                    if k in i.given or getattr(i, k) != getattr(d, k)}}
         if i.contact is not None:
             entry["contact"] = contact_to_case(i.contact)
         interactions.append(entry)
@@ -2055,8 +2103,8 @@ def normalize_case(source) -> dict:
     data, origin = load_case(source)
     spec = _validate(data, origin)
     out = spec.model_dump(mode="json")
-    default = spec.default_interaction or DefaultInteractionSpec()
-    out["default_interaction"] = default.model_dump(mode="json")
+    default = _default_interaction(spec)
+    out["default_interaction"] = {k: getattr(default, k) for k in _INTERACTION_VALUES}
     out["contact"] = _normal_contact(spec.contact) or _normal_contact(
         schema().contact.model_validate({}))
     for entry, i in zip(out["interactions"], spec.interactions, strict=True):

@@ -98,12 +98,16 @@ class Interaction:
     friction: Coulomb (sliding) friction coefficient μ, ≥ 0.
     rolling_friction: rolling friction coefficient μ_r, ≥ 0 (used by rolling-resistance laws).
     contact: the :class:`granum.ContactModel` for this pair, or None for the simulation's model.
+    given: the names of the values set explicitly (``Simulation.set_interaction`` records
+    them): each must be read by a law of the pair's contact model
+    (:mod:`granum.models.contact.usage`); values taken from defaults are not checked.
     """
 
     restitution: float = 0.5
     friction: float = 0.5
     rolling_friction: float = 0.0
     contact: object = field(default=None, compare=False)
+    given: frozenset = field(default=frozenset(), compare=False)
 
     def __post_init__(self):
         object.__setattr__(self, "restitution", require_range(
@@ -117,6 +121,7 @@ class Interaction:
             raise ConfigurationError("interaction.rolling_friction", self.rolling_friction,
                                      "a number ≥ 0")
         object.__setattr__(self, "rolling_friction", rolling)
+        object.__setattr__(self, "given", frozenset(self.given))
 
 
 def _number(key: str, value) -> float:

@@ -74,6 +74,11 @@ class _Callback:
     every: int
 
 
+def _given(**values) -> frozenset:
+    """The names of the interaction values given (not None)."""
+    return frozenset(name for name, value in values.items() if value is not None)
+
+
 class Simulation:
     """A DEM simulation of spheres.
 
@@ -216,7 +221,8 @@ class Simulation:
             friction=base.friction if friction is None else friction,
             rolling_friction=base.rolling_friction if rolling_friction is None
             else rolling_friction,
-            contact=contact)
+            contact=contact, given=_given(restitution=restitution, friction=friction,
+                                          rolling_friction=rolling_friction))
         if contact is not None and not isinstance(contact, ContactModel):
             raise ConfigurationError("interaction.contact", contact, "a granum.ContactModel")
         a, b = sorted((self._material_index(first), self._material_index(second)))
@@ -224,11 +230,19 @@ class Simulation:
         self._prepared = False
         return interaction
 
-    def set_default_interaction(self, restitution: float = 0.5, friction: float = 0.5,
-                                rolling_friction: float = 0.0) -> Interaction:
+    def set_default_interaction(self, restitution: float | None = None,
+                                friction: float | None = None,
+                                rolling_friction: float | None = None) -> Interaction:
         """The rule for pairs not set explicitly: they use these values and the simulation's
-        contact model (defaults: restitution 0.5, friction 0.5, no rolling friction)."""
-        self.default_interaction = Interaction(restitution, friction, rolling_friction)
+        contact model (left out: restitution 0.5, friction 0.5, no rolling friction). A value
+        given that no pair taking it reads is refused before a run."""
+        base = Interaction()
+        self.default_interaction = Interaction(
+            base.restitution if restitution is None else restitution,
+            base.friction if friction is None else friction,
+            base.rolling_friction if rolling_friction is None else rolling_friction,
+            given=_given(restitution=restitution, friction=friction,
+                         rolling_friction=rolling_friction))
         self._prepared = False
         return self.default_interaction
 
@@ -614,6 +628,18 @@ class Simulation:
             reach = max(reach, row[codes.PAIR_REACH_COLUMN])
         return module, layout, table, reach
 
+    def _check_interaction_values(self):
+        """Refuse an interaction value set explicitly that no law of its pair's contact model
+        reads (``rolling_friction`` beside hertz + mindlin): it would have no effect
+        (:mod:`granum.models.contact.usage`)."""
+        from .models.contact.usage import unused_settings
+
+        listed = [(a, b, i) for (a, b), i in self._interactions.items()]
+        refused = unused_settings(self.materials, self.default_interaction, listed,
+                                  self.contact)
+        if refused:
+            raise ConfigurationError(*refused[0])
+
     def _check_geometry(self):
         state = self.particles
         inside = self.domain.contains(state.position)
@@ -706,6 +732,7 @@ class Simulation:
         self._dt = dt
         self._threads = self._thread_count()
         numba.set_num_threads(self._threads)
+        self._check_interaction_values()
         self._module, self._layout, self._pair_table, self._reach = self._pair_models()
         state = self.particles
         smallest, largest = self._radius_range()

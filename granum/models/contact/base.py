@@ -73,6 +73,13 @@ class LawPart:
         """Distance beyond contact (m) at which this law still acts for this pair."""
         return 0.0
 
+    def ignores(self) -> tuple[str, ...]:
+        """Interaction values (``restitution``, ``friction``, ``rolling_friction``) this part
+        does not read with its present parameters although they reach its pair table (a
+        parameter of its own takes their place); a value no part reads is refused
+        (:mod:`granum.models.contact.usage`)."""
+        return ()
+
     def lever_shortening(self) -> float:
         """λ in the lever arm r - λ δ from each centre to the contact point (δ the overlap),
         which the engine uses for the tangential force's torque and for the spin part of the

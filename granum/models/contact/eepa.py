@@ -122,6 +122,10 @@ class EEPA(LawPart):
         if self.loading_stiffness is not None:
             require_positive(key + "loading_stiffness", self.loading_stiffness, "N/m^n")
 
+    def ignores(self):
+        # damping_scale 0 turns the restitution damping off
+        return ("restitution",) if self.damping_scale == 0.0 else ()
+
     def pair_values(self, pair):
         return {
             "stiffness": self.loading_stiffness or 0.0,

@@ -113,6 +113,10 @@ class JKR(LawPart):
         require_range("contact.normal.damping_scale", self.damping_scale, 0.0, math.inf,
                       high_open=True)
 
+    def ignores(self):
+        # damping_scale 0 turns the restitution damping off
+        return ("restitution",) if self.damping_scale == 0.0 else ()
+
     def pair_values(self, pair):
         return {"work": self.work_of_adhesion, "damping_scale": self.damping_scale}
 

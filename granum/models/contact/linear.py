@@ -72,6 +72,11 @@ class Linear(LawPart):
         if self.damping is not None and not float(self.damping) >= 0.0:
             raise ConfigurationError("contact.normal.damping", self.damping, "a number ≥ 0 N·s/m")
 
+    def ignores(self):
+        # with its own stiffness and damping the restitution enters neither k nor c
+        return ("restitution",) if self.stiffness is not None and self.damping is not None \
+            else ()
+
     def pair_values(self, pair):
         return {
             "stiffness": self.stiffness if self.stiffness is not None else 0.0,

@@ -115,6 +115,10 @@ class Luding(LawPart):
         require_range("contact.normal.viscous_damping_ratio", self.viscous_damping_ratio, 0.0,
                       1.0, high_open=True)
 
+    def ignores(self):
+        # the restitution gives k̂2 only when unloading_ratio is null (1/e²)
+        return ("restitution",) if self.unloading_ratio is not None else ()
+
     def pair_values(self, pair):
         return {
             "stiffness": self.loading_stiffness or 0.0,

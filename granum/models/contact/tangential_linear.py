@@ -56,6 +56,10 @@ class LinearTangential(LawPart):
             raise ConfigurationError("contact.tangential.damping_scale", self.damping_scale,
                                      "a number ≥ 0")
 
+    def ignores(self):
+        # damping_scale 0 turns the restitution damping of the tangential spring off
+        return ("restitution",) if self.damping_scale == 0.0 else ()
+
     def pair_values(self, pair):
         return {"stiffness": self.stiffness or 0.0, "stiffness_ratio": self.stiffness_ratio,
                 "damping_scale": self.damping_scale}
