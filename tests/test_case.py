@@ -138,6 +138,18 @@ BAD_INPUTS = [
     ("output written twice", _append("outputs", {"type": "series_csv", "every": 0.1}),
      "outputs[1].type", "already written"),
     ("too many threads", _set("threads", 4096), "threads", "Numba threads"),
+    # values no law of the pair's contact model reads (issue #16 item 2): refused, with the fix
+    ("rolling friction without a rolling law", _set("interactions.0.rolling_friction", 0.05),
+     "interactions[0].rolling_friction", "name a rolling law (contact: {rolling: epsd}; one "
+     "of constant_torque, epsd), or leave rolling_friction out"),
+    ("default rolling friction without a rolling law",
+     _set("default_interaction", {"rolling_friction": 0.05}),
+     "default_interaction.rolling_friction", "name a rolling law"),
+    ("friction without a tangential law", _set("contact", {"tangential": None}),
+     "interactions[0].friction", "name a tangential law"),
+    ("restitution beside laws that do not damp with it",
+     _set("contact", {"normal": "thornton_ning", "tangential": None}),
+     "interactions[0].restitution", "thornton_ning"),
     ("duplicate interaction pair", _append("interactions", {"first": "soybean",
                                                             "second": "soybean"}),
      "interactions[1]", "already set"),
@@ -164,6 +176,16 @@ def test_bad_input_names_key_path_and_what_is_allowed(name, edit, path, words):
     assert path in issues, f"{name}: expected {path}, got {caught.value}"
     assert words in issues[path], f"{name}: {issues[path]!r} lacks {words!r}"
     assert path in str(caught.value)
+
+
+def test_a_value_a_law_reads_passes_and_a_zero_asks_for_nothing():
+    case = base_case()
+    case["interactions"][0]["rolling_friction"] = 0.05
+    case["contact"] = {"rolling": "epsd"}
+    gc.validate_case(case)
+    case = base_case()
+    case["interactions"][0]["rolling_friction"] = 0.0   # what no rolling law does
+    gc.validate_case(case)
 
 
 def test_a_bad_file_names_the_file_and_yaml_errors_give_the_line(tmp_path):
