@@ -32,7 +32,7 @@ from dataclasses import dataclass
 
 from numba import njit
 
-from ...errors import require_positive, require_range
+from ...errors import ConfigurationError, require_positive, require_range
 from .base import LawPart, register
 from .hertz import DAMPING_FACTOR
 
@@ -121,6 +121,11 @@ class EEPA(LawPart):
                           high_open=True, unit="N/m^χ")
         if self.loading_stiffness is not None:
             require_positive(key + "loading_stiffness", self.loading_stiffness, "N/m^n")
+        if self.adhesion_stiffness is not None and self.surface_energy != 0.0:
+            # k_adh given replaces the one derived from Δγ: Δγ would have no effect
+            raise ConfigurationError(key + "surface_energy", self.surface_energy,
+                                     "0 when adhesion_stiffness is given (k_adh is then used "
+                                     "as given, not derived from Δγ): give one of them")
 
     def ignores(self):
         # damping_scale 0 turns the restitution damping off

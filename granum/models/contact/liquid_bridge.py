@@ -33,7 +33,7 @@ from dataclasses import dataclass
 
 from numba import njit
 
-from ...errors import require_positive, require_range
+from ...errors import ConfigurationError, require_positive, require_range
 from .base import LawPart, register
 
 # Willett et al. 2000: F* = 1 / (1 + 1.05 S̄ + 2.5 S̄²)
@@ -100,6 +100,12 @@ class LiquidBridge(LawPart):
                       unit="Pa·s")
         if self.min_separation is not None:
             require_positive(key + "min_separation", self.min_separation, "m")
+            if self.viscosity == 0.0:
+                # s_min only bounds the viscous force's gap: without viscosity it does nothing
+                raise ConfigurationError(key + "min_separation", self.min_separation,
+                                         "null while viscosity is 0 (s_min bounds the gap of "
+                                         "the viscous force only): give viscosity > 0 or "
+                                         "leave min_separation out")
 
     @property
     def rupture_distance(self) -> float:

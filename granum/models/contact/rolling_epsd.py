@@ -39,7 +39,7 @@ from dataclasses import dataclass
 
 from numba import njit
 
-from ...errors import require_range
+from ...errors import ConfigurationError, require_range
 from ...kernels.tangential import project_spring
 from .base import LawPart, register
 
@@ -99,6 +99,13 @@ class EPSDRolling(LawPart):
     def __post_init__(self):
         require_range("contact.rolling.damping_ratio", self.damping_ratio, 0.0, 1.0)
         require_range("contact.rolling.plastic_damping", self.plastic_damping, 0.0, 1.0)
+        if self.plastic_damping != 0.0 and self.damping_ratio == 0.0:
+            # f scales the dashpot, which η_r = 0 leaves out: the value would have no effect
+            raise ConfigurationError("contact.rolling.plastic_damping", self.plastic_damping,
+                                     "0 while damping_ratio is 0 (it scales the rolling "
+                                     "dashpot once the spring is mobilised, and η_r = 0 has "
+                                     "none): give damping_ratio > 0 or leave plastic_damping "
+                                     "out")
 
     def pair_values(self, pair):
         return {"damping_ratio_r": self.damping_ratio, "plastic_damping": self.plastic_damping}

@@ -22,6 +22,10 @@ from ...kernels.tangential import project_spring, spring_dashpot_capped
 from .base import LawPart, register
 
 
+# k_t / k_n giving tangential and normal oscillations of a sphere the same period (module docs)
+DEFAULT_STIFFNESS_RATIO = 2.0 / 7.0
+
+
 @njit(cache=True, inline="always")
 def linear_tangential_force(nx, ny, nz, vtx, vty, vtz, overlap, normal_force, normal_stiffness,
                             normal_damping, radius_eff, mass_eff, dt, friction, damping_ratio,
@@ -39,7 +43,7 @@ class LinearTangential(LawPart):
     """Linear tangential spring–dashpot with Coulomb cap."""
 
     stiffness: float | None = None
-    stiffness_ratio: float = 2.0 / 7.0
+    stiffness_ratio: float = DEFAULT_STIFFNESS_RATIO
     damping_scale: float = 1.0
 
     kind = "tangential"
@@ -52,6 +56,12 @@ class LinearTangential(LawPart):
         if self.stiffness is not None:
             require_positive("contact.tangential.stiffness", self.stiffness, "N/m")
         require_positive("contact.tangential.stiffness_ratio", self.stiffness_ratio)
+        if self.stiffness is not None and self.stiffness_ratio != DEFAULT_STIFFNESS_RATIO:
+            # k_t given is used as it is: the ratio to the normal stiffness would do nothing
+            raise ConfigurationError("contact.tangential.stiffness_ratio", self.stiffness_ratio,
+                                     f"{DEFAULT_STIFFNESS_RATIO:.6g} (the default) when "
+                                     "stiffness is given: give one of stiffness or "
+                                     "stiffness_ratio")
         if not float(self.damping_scale) >= 0.0:
             raise ConfigurationError("contact.tangential.damping_scale", self.damping_scale,
                                      "a number ≥ 0")

@@ -87,3 +87,22 @@ def test_friction_without_a_tangential_law_and_a_default_nobody_reads_are_refuse
     sim.set_default_interaction(rolling_friction=0.1)
     with pytest.raises(ConfigurationError, match=r"default_interaction\.rolling_friction"):
         sim.validate()
+
+
+# law parameters that another parameter's value leaves unread (the force functions show which)
+@pytest.mark.parametrize("law, options, key", [
+    (gr.EPSDRolling, {"plastic_damping": 1.0}, "contact.rolling.plastic_damping"),
+    (gr.EEPA, {"adhesion_stiffness": 10.0, "surface_energy": 0.1},
+     "contact.normal.surface_energy"),
+    (gr.LiquidBridge, {"min_separation": 1e-6}, "contact.cohesion.min_separation"),
+    (gr.LinearTangential, {"stiffness": 1e3, "stiffness_ratio": 0.5},
+     "contact.tangential.stiffness_ratio"),
+])
+def test_a_law_parameter_another_one_leaves_unread_is_refused(law, options, key):
+    with pytest.raises(ConfigurationError) as error:
+        law(**options)
+    assert error.value.key == key
+    # each is accepted once the parameter that reads it is there, or alone
+    first = dict(list(options.items())[:1])
+    fixes = {gr.EPSDRolling: {"damping_ratio": 0.3}, gr.LiquidBridge: {"viscosity": 1e-3}}
+    law(**{**options, **fixes.get(law, {})}) if law in fixes else law(**first)
