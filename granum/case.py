@@ -200,16 +200,17 @@ Divisions = tuple[Whole, Whole]
 # (schema type, description) of an argument: by owner first, then by name alone
 _COMMON_ARGUMENTS: dict[str, tuple] = {
     "center": (Vector3, "centre (m)"),
-    "normal": (Vector3, "normal direction (any length > 0)"),
-    "axis": (Vector3, "axis direction (any length > 0)"),
+    "normal": (Vector3, "normal direction (dimensionless, any length > 0)"),
+    "axis": (Vector3, "axis direction (dimensionless, any length > 0)"),
     "base": (Vector3, "centre of the base circle, on the axis (m)"),
     "lower": (Vector3, "lower corner (m)"),
     "upper": (Vector3, "upper corner (m), each coordinate above lower's"),
     "radius": (Positive, "radius (m)"),
     "length": (Positive, "length along the axis (m)"),
     "height": (Positive, "height along the axis (m)"),
-    "segments": (Annotated[int, Field(ge=3)], "triangles around the circumference"),
-    "divisions": (Whole | None, "divisions along the axis; null: about square triangles"),
+    "segments": (Annotated[int, Field(ge=3)], "triangles around the circumference (count)"),
+    "divisions": (Whole | None, "divisions along the axis (count); null: about square "
+                                    "triangles"),
     "start": (Finite, "start time (s); before it the wall rests in its reference pose"),
     "stop": (Finite | None, "stop time (s), after start: the wall stays where it is; null: "
                             "never"),
@@ -219,15 +220,17 @@ _ARGUMENTS: dict[str, dict[str, tuple]] = {
     "plate": {"origin": (Vector3, "a corner (m)"),
               "u": (Vector3, "first edge from origin (m)"),
               "v": (Vector3, "second edge from origin (m), not parallel to u; normal u × v"),
-              "divisions": (Divisions, "triangle pairs along u and v")},
+              "divisions": (Divisions, "triangle pairs along u and v (count)")},
     "rectangle": {"size": (tuple[Positive, Positive], "side lengths (m)"),
-                  "divisions": (Divisions, "triangle pairs along each side"),
-                  "up": (Vector3 | None, "direction of the second side (null: any)")},
-    "box": {"divisions": (Whole, "divisions of each side of each face"),
+                  "divisions": (Divisions, "triangle pairs along each side (count)"),
+                  "up": (Vector3 | None, "direction of the second side (dimensionless; null: "
+                                         "any)")},
+    "box": {"divisions": (Whole, "divisions of each side of each face (count)"),
             "open_top": (bool, "leave out the top face (z = upper)")},
     "disc": {"inner_radius": (NonNegative, "radius of a central hole (m), below radius; 0: "
                                            "none"),
-             "rings": (Whole | None, "radial divisions; null: about square triangles")},
+             "rings": (Whole | None, "radial divisions (count); null: about square "
+                                     "triangles")},
     "cone": {"radius_base": (NonNegative, "radius at base (m)"),
              "radius_top": (NonNegative, "radius at base + height × axis (m); not both 0")},
     "cylinder": {"caps": (bool, "close both ends with discs")},
@@ -239,7 +242,7 @@ _ARGUMENTS: dict[str, dict[str, tuple]] = {
                "cylinder_height": (NonNegative, "height of a vertical section above the cone "
                                                 "(m); 0: none"),
                "center": (Vector3, "centre of the orifice (m)"),
-               "axis": (Vector3, "direction in which the hopper opens")},
+               "axis": (Vector3, "direction in which the hopper opens (dimensionless)")},
     "flat_bottom_hopper": {"diameter": (Positive, "inner diameter (m)"),
                            "height": (Positive, "height of the wall (m)"),
                            "orifice_diameter": (Positive, "diameter of the central orifice (m), "
@@ -251,13 +254,16 @@ _ARGUMENTS: dict[str, dict[str, tuple]] = {
               "angle": (Annotated[float, Field(ge=0.0, lt=90.0)],
                         "inclination below horizontal (degrees)"),
               "side_height": (NonNegative, "height of the vertical sides (m); 0: none"),
-              "direction": (Vector3, "horizontal direction of descent"),
-              "divisions": (Divisions, "triangle pairs along and across the floor")},
+              "direction": (Vector3, "horizontal direction of descent (dimensionless)"),
+              "divisions": (Divisions, "triangle pairs along and across the floor "
+                                         "(count)")},
     "translation": {"velocity": (Vector3, "velocity (m/s)")},
-    "rotation": {"axis": (Vector3, "direction of the rotation axis (right-hand rule)"),
+    "rotation": {"axis": (Vector3, "direction of the rotation axis (dimensionless; "
+                                           "right-hand rule)"),
                  "angular_velocity": (Finite | None, "angular velocity (rad/s); or give rpm"),
-                 "rpm": (Finite | None, "revolutions per minute, instead of angular_velocity")},
-    "vibration": {"direction": (Vector3, "direction of the stroke"),
+                 "rpm": (Finite | None, "revolutions per minute (rpm), instead of "
+                                         "angular_velocity")},
+    "vibration": {"direction": (Vector3, "direction of the stroke (dimensionless)"),
                   "amplitude": (Positive, "amplitude (m)"),
                   "frequency": (Positive, "frequency (Hz)"),
                   "phase": (Finite, "phase (rad); the wall starts from its reference position")},
@@ -265,7 +271,7 @@ _ARGUMENTS: dict[str, dict[str, tuple]] = {
                         "times from start (s), strictly increasing"),
               "positions": (list[Vector3] | None, "displacement at each time (m); null: none"),
               "rotations": (list[Vector3] | None, "orientation at each time as a rotation "
-                                                  "vector (axis × angle, rad); null: none"),
+                                                  "vector (rad; axis × angle); null: none"),
               "point": (Vector3, "centre of the rotations, in the reference frame (m)")},
     "box region": {"lower": (Vector3, "lower corner (m), inside the domain for a factory")},
     "cylinder region": {},
@@ -273,20 +279,21 @@ _ARGUMENTS: dict[str, dict[str, tuple]] = {
                                                         "inside the region, or outside it"),
                "interval": (Positive, "seconds between checks (s)"),
                "start": (Finite, "time of the first check (s)")},
-    "factory": {"rate": (Positive | None, "particles per second; or mass_rate"),
+    "factory": {"rate": (Positive | None, "particles per second (1/s); or mass_rate"),
                 "mass_rate": (Positive | None, "kilograms per second (kg/s); or rate"),
                 "velocity": (Vector3, "initial velocity of the particles (m/s)"),
                 "start": (Finite, "time of the first insertion (s)"),
                 "stop": (Finite | None, "time after which nothing is inserted (s); null: never"),
                 "interval": (Positive, "seconds between insertions (s)"),
-                "total": (Annotated[int, Field(ge=0)] | None, "stop after this many particles; "
-                                                             "null: no limit"),
+                "total": (Annotated[int, Field(ge=0)] | None, "stop after this many particles "
+                                                             "(count); null: no limit"),
                 "total_mass": (Positive | None, "stop after this mass (kg); null: no limit"),
                 "on_shortfall": (Literal["raise", "warn"], "when a batch does not fit: raise, "
                                                            "or warn and carry the rest over"),
-                "seed": (Annotated[int, Field(ge=0)] | None, "seed of this factory (≥ 0); null: "
+                "seed": (Annotated[int, Field(ge=0)] | None, "seed of this factory "
+                                                              "(dimensionless, ≥ 0); null: "
                                                               "derived from the case seed"),
-                "max_attempts": (Whole, "random placement tries per particle")},
+                "max_attempts": (Whole, "random placement tries per particle (count)")},
     "mesh wall": {"center": (Vector3 | None, "reference point (m): torque about it; null: the "
                                              "surface's area centroid"),
                   "torque_point": (Vector3 | None, "point moving with the wall about which the "
@@ -386,7 +393,8 @@ class _PlaneSpec(_Spec):
 
     type: Literal["plane"]
     point: Vector3 = _field("a point on the plane (m)")
-    normal: Vector3 = _field("normal pointing to the particle side (any length > 0)")
+    normal: Vector3 = _field("normal pointing to the particle side (dimensionless, any "
+                              "length > 0)")
     material: str = _field("name of the wall's material")
 
 
@@ -396,7 +404,7 @@ class _CylinderSpec(_Spec):
 
     type: Literal["cylinder"]
     base: Vector3 = _field("centre of the base circle, on the axis (m)")
-    axis: Vector3 = _field("axis direction (any length > 0)")
+    axis: Vector3 = _field("axis direction (dimensionless, any length > 0)")
     radius: float = _field("radius (m)", gt=0.0, allow_inf_nan=False)
     length: float = _field("length along the axis from base (m)", gt=0.0, allow_inf_nan=False)
     material: str = _field("name of the wall's material")
@@ -425,7 +433,8 @@ class MeshFileSpec(_Spec):
 
     file: str = _field("path of the file; a relative path is relative to the case file's "
                        "folder")
-    scale: float = _field("factor converting the file's units to m (0.001 for mm)", 1.0, gt=0.0,
+    scale: float = _field("factor converting the file's units to m (dimensionless; m per file "
+                                "unit, 0.001 for mm)", 1.0, gt=0.0,
                           allow_inf_nan=False)
 
 
@@ -500,7 +509,8 @@ OutletSpec = _outlet_model()
 class RunSpec(_Spec):
     """How long ``granum run`` runs (``sim.run(steps=)`` or ``sim.run(until=)``); give one."""
 
-    steps: int | None = _field("number of steps from the start (step 0)", None, ge=0)
+    steps: int | None = _field("number of steps from the start (count; from step 0)", None,
+                                ge=0)
     until: float | None = _field("simulated end time (s)", None, gt=0.0, allow_inf_nan=False)
 
 
@@ -537,7 +547,7 @@ def _dataclass_model(cls, tag_key: str, tag: str, prefix: str, summary: str):
             default = f.default_factory()
         else:
             default = ...
-        unit = units.get(f.name)
+        unit = getattr(cls, "parameter_units", {}).get(f.name) or units.get(f.name)
         description = f"{f.name.replace('_', ' ')}" + (f" ({unit})" if unit else "")
         fields[f.name] = (_python_type(hints[f.name]), Field(default, description=description))
     name = prefix + "".join(part.title() for part in re.split(r"[_\W]+", tag))
@@ -606,6 +616,17 @@ def _radius_type(models):
         custom_error_message="a radius (m) or a size distribution")]
 
 
+_WRITER_CONSTRAINTS = {"every": {"gt": 0.0, "allow_inf_nan": False}, "every_steps": {"ge": 1},
+                       "resolution": {"ge": 3}}
+# the schedule and the cylinder resolution, with their units (the writers' own words give none)
+_WRITER_NOTES = {
+    "every_steps": "number of steps between writes (count); give this or every",
+    "resolution": "segments around a cylinder wall's axis (count, ≥ 3); used for cylinder walls "
+                  "only (planes and meshes are written as they are), so a case without cylinders "
+                  "may leave it at its default",
+}
+
+
 def _writer_models():
     from .io import WRITERS
 
@@ -615,14 +636,12 @@ def _writer_models():
         hints = typing.get_type_hints(cls.__init__)
         for parameter in list(inspect.signature(cls.__init__).parameters.values())[1:]:
             default = ... if parameter.default is inspect.Parameter.empty else parameter.default
-            constraints = {}
-            if parameter.name in ("every",):
-                constraints = {"gt": 0.0, "allow_inf_nan": False}
-            elif parameter.name in ("every_steps", "resolution"):
-                constraints = {"ge": 1}
+            constraints = _WRITER_CONSTRAINTS.get(parameter.name, {})
+            description = cls.parameter_docs.get(parameter.name, parameter.name)
+            if parameter.name in _WRITER_NOTES:
+                description = _WRITER_NOTES[parameter.name]
             fields[parameter.name] = (hints.get(parameter.name, Any), Field(
-                default, description=cls.parameter_docs.get(parameter.name, parameter.name),
-                **constraints))
+                default, description=description, **constraints))
         model = create_model(f"Output{cls.__name__}", __config__=STRICT,
                              __doc__=cls.summary, **fields)
         model.__granum_class__ = cls
@@ -641,20 +660,23 @@ _SIMULATION_FIELDS: dict[str, tuple] = {
                 "(granum.ContactModel)", {}),
     "skin": (float | None, "Verlet skin (m); null: 0.2 × the smallest particle radius",
              {"gt": 0.0, "allow_inf_nan": False}),
-    "seed": (int, "seed of every random choice (fills without their own seed)", {"ge": 0}),
-    "threads": (int | None, "Numba threads (null: all); the same case, seed and thread count "
-                "give the same numbers", {"ge": 1}),
-    "time_step_fraction": (float, "dt as a fraction of the Rayleigh time step when dt is null",
+    "seed": (int, "seed of every random choice (dimensionless; fills without their own "
+             "seed)", {"ge": 0}),
+    "threads": (int | None, "Numba threads (count; null: all); the same case, seed and thread "
+                "count give the same numbers", {"ge": 1}),
+    "time_step_fraction": (float, "dt as a fraction of the Rayleigh time step (dimensionless), "
+                           "when dt is null",
                            {"gt": 0.0, "le": 1.0}),
     "allow_large_time_step": (bool, "accept a dt above the Rayleigh time step", {}),
     "expected_impact_speed": (float | None, "impact speed for the Hertz contact-time check "
                               "(m/s); null: from the fall height", {"gt": 0.0,
                                                                      "allow_inf_nan": False}),
-    "overlap_tolerance": (float, "largest overlap at start between particles, as a fraction "
-                          "of the smaller radius, and between a particle and a wall, as a "
-                          "fraction of its radius", {"ge": 0.0, "allow_inf_nan": False}),
+    "overlap_tolerance": (float, "largest overlap at start (dimensionless) between particles, "
+                          "as a fraction of the smaller radius, and between a particle and a "
+                          "wall, as a fraction of its radius", {"ge": 0.0,
+                                                                "allow_inf_nan": False}),
     "sort_every": (int, "sort particles spatially every this many neighbour-list rebuilds "
-                   "(0: never)", {"ge": 0}),
+                   "(count; 0: never)", {"ge": 0}),
     "escape": (Literal["remove", "stop"], "a particle leaving the domain where no outlet "
                "takes it: remove it, count it (summary escaped, escaped_ids) and warn, or stop "
                "the run (granum.guards)", {}),
@@ -695,11 +717,11 @@ class _Schema:
             type=(Literal["random"], ...),
             lower=(Vector3, _field("lower corner of the fill region (m), inside the domain")),
             upper=(Vector3, _field("upper corner of the fill region (m), inside the domain")),
-            count=(int, _field("number of spheres", ge=0)),
+            count=(int, _field("number of spheres (count)", ge=0)),
             radius=(radius, _field("radius (m) or size distribution of radii")),
             material=(str, _field("name of the particles' material")),
-            seed=(int | None, _field("seed of this fill; null: derived from the case seed",
-                                     None, ge=0)),
+            seed=(int | None, _field("seed of this fill (dimensionless); null: derived from the "
+                                     "case seed", None, ge=0)),
             velocity=(Vector3 | None, _field("initial velocity of every sphere (m/s)", None)))
         self.lattice = create_model(
             "LatticeFillSpec", __config__=STRICT,
@@ -712,12 +734,13 @@ class _Schema:
                                    gt=0.0, allow_inf_nan=False)),
             radius=(radius, _field("radius (m) or size distribution of radii")),
             material=(str, _field("name of the particles' material")),
-            jitter=(float, _field("random shift as a fraction of each sphere's free gap", 0.0,
+            jitter=(float, _field("random shift as a fraction of each sphere's free gap "
+                                  "(dimensionless)", 0.0,
                                   ge=0.0, lt=1.0)),
-            count=(int | None, _field("number of spheres (null: every lattice site)", None,
+            count=(int | None, _field("number of spheres (count; null: every lattice site)", None,
                                       ge=0)),
-            seed=(int | None, _field("seed of this fill; null: derived from the case seed",
-                                     None, ge=0)),
+            seed=(int | None, _field("seed of this fill (dimensionless); null: derived from the "
+                                     "case seed", None, ge=0)),
             velocity=(Vector3 | None, _field("initial velocity of every sphere (m/s)", None)))
         positive = Annotated[float, Field(gt=0.0, allow_inf_nan=False)]
         self.explicit = create_model(
@@ -741,11 +764,15 @@ class _Schema:
                     "left out come from default_interaction.",
             first=(str, _field("name of one material")),
             second=(str, _field("name of the other (may be the same)")),
-            restitution=(float | None, _field("coefficient of normal restitution, in (0, 1]",
+            restitution=(float | None, _field("coefficient of normal restitution (dimensionless); "
+                                              "null: default_interaction's",
                                               None, gt=0.0, le=1.0)),
-            friction=(float | None, _field("Coulomb sliding friction coefficient (≥ 0)", None,
+            friction=(float | None, _field("Coulomb sliding friction coefficient (dimensionless); "
+                                           "null: default_interaction's", None,
                                            ge=0.0, allow_inf_nan=False)),
-            rolling_friction=(float | None, _field("rolling friction coefficient (≥ 0)", None,
+            rolling_friction=(float | None, _field("rolling friction coefficient (dimensionless; "
+                                                   "read by rolling laws only); null: "
+                                                   "default_interaction's", None,
                                                    ge=0.0, allow_inf_nan=False)),
             contact=(self.contact | None, _field("contact model of this pair; null: the "
                                                  "simulation's", None)))

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import ClassVar
 
 import numpy as np
 
@@ -11,6 +12,7 @@ from .errors import ConfigurationError, UnknownNameError, require_positive
 
 class Distribution:
     name = ""
+    parameter_units: ClassVar[dict[str, str]] = {}
 
     def sample(self, rng: np.random.Generator, count: int) -> np.ndarray:
         raise NotImplementedError
@@ -31,6 +33,11 @@ class Distribution:
 class Constant(Distribution):
     """Every particle the same: ``value`` (m)."""
 
+    # unit, range and meaning of each parameter (the case-file reference)
+    parameter_units = {
+        "value": "m, > 0",
+    }
+
     value: float
     name = "constant"
 
@@ -47,6 +54,12 @@ class Constant(Distribution):
 @dataclass(frozen=True)
 class Uniform(Distribution):
     """Uniform in [low, high] (m)."""
+
+    # unit, range and meaning of each parameter (the case-file reference)
+    parameter_units = {
+        "low": "m, > 0; smallest radius",
+        "high": "m, ≥ low; largest radius",
+    }
 
     low: float
     high: float
@@ -68,6 +81,13 @@ class Uniform(Distribution):
 @dataclass(frozen=True)
 class Normal(Distribution):
     """Normal with ``mean`` and ``std`` (m), truncated to mean ± ``clip`` std and to > 0."""
+
+    # unit, range and meaning of each parameter (the case-file reference)
+    parameter_units = {
+        "mean": "m, > 0; mean radius",
+        "std": "m, ≥ 0; standard deviation of the radius",
+        "clip": "dimensionless, > 0; truncation at mean ± clip × std (and mean - clip × std > 0)",
+    }
 
     mean: float
     std: float
@@ -96,6 +116,13 @@ class LogNormal(Distribution):
     """Log-normal: ln(radius) normal with ``median`` (m) and log-std ``sigma``, truncated at
     ± ``clip`` sigma."""
 
+    # unit, range and meaning of each parameter (the case-file reference)
+    parameter_units = {
+        "median": "m, > 0; median radius",
+        "sigma": "dimensionless, ≥ 0; standard deviation of ln(radius)",
+        "clip": "dimensionless, > 0; truncation at ± clip × sigma in ln(radius)",
+    }
+
     median: float
     sigma: float
     clip: float = 3.0
@@ -118,6 +145,12 @@ class LogNormal(Distribution):
 @dataclass(frozen=True)
 class Discrete(Distribution):
     """A few sizes ``values`` (m) drawn with relative ``weights`` (by number)."""
+
+    # unit, range and meaning of each parameter (the case-file reference)
+    parameter_units = {
+        "values": "m, each > 0; the radii",
+        "weights": "dimensionless, each ≥ 0, not all 0; relative frequency by number; null: equal",
+    }
 
     values: tuple
     weights: tuple | None = None

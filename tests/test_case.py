@@ -2,11 +2,15 @@
 
 import copy
 import inspect
+import re
+import types
+import typing
 from pathlib import Path
 
 import numpy as np
 import pytest
 import yaml
+from pydantic import BaseModel
 
 import granum as gr
 from granum import case as gc
@@ -334,3 +338,49 @@ def test_to_case_refuses_what_case_files_cannot_say():
     sim.add_wall(gr.MeshWall((np.eye(3) * 0.01, np.array([[0, 1, 2]])), steel))
     with pytest.raises(gc.CaseError, match=r"walls\[1\].*no case-file form"):
         sim.to_case()
+
+
+# -- every numeric key states its unit (issue #16 item 9) ----------------------------------------
+# What a unit may be: SI symbols and their products, angles, or an explicit marker for pure
+# numbers ("dimensionless") and counts ("count"). A bare word such as "hamaker" is none.
+_UNIT = re.compile(r"^(dimensionless|count|degrees|rpm|Hz|1/s|(?:m|s|kg|Pa|N|J|rad|W)"
+                   r"(?:[²³]|\^\S+|[·/*](?:m|s|kg|Pa|N|J|rad)[²³]?|\{[^}]*\}|\(.*\))*)$")
+
+
+def _numeric(annotation) -> bool:
+    origin = typing.get_origin(annotation)
+    if origin is typing.Annotated:
+        return _numeric(typing.get_args(annotation)[0])
+    if origin in (typing.Union, types.UnionType, list, tuple):
+        return any(_numeric(a) for a in typing.get_args(annotation))
+    return annotation in (int, float)
+
+
+def _schema_models(root) -> list:
+    seen, todo = [], [root]
+    while todo:
+        annotation = todo.pop()
+        if typing.get_origin(annotation) is not None:
+            todo += [a for a in typing.get_args(annotation) if isinstance(a, type)
+                     or typing.get_origin(a) is not None]
+        elif isinstance(annotation, type) and issubclass(annotation, BaseModel) \
+                and annotation not in seen:
+            seen.append(annotation)
+            todo += [f.annotation for f in annotation.model_fields.values()]
+    return seen
+
+
+def _units_of(description: str) -> list[str]:
+    """What follows each opening parenthesis up to a comma, semicolon or parenthesis:
+    ``radius (m)``, ``(Pa, > 0)``, ``(dimensionless, in (0, 1]; ...)``."""
+    return [item.strip() for item in re.findall(r"\(([^,;()]*)", description or "")]
+
+
+def test_every_numeric_key_states_its_unit():
+    missing = []
+    for model in _schema_models(gc.schema().root):
+        for name, field in model.model_fields.items():
+            if _numeric(field.annotation) and not any(
+                    _UNIT.match(unit) for unit in _units_of(field.description)):
+                missing.append(f"{model.__name__}.{name}: {field.description!r}")
+    assert not missing, "numeric keys without a unit:\n" + "\n".join(missing)

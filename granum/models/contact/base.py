@@ -57,6 +57,9 @@ class LawPart:
     history: ClassVar[tuple[str, ...]] = ()
     acts_apart: ClassVar[bool] = False
     force: ClassVar[object] = None
+    # "unit, range; meaning" of each parameter, for the case-file reference (a test checks
+    # that every numeric key of the case schema states a unit)
+    parameter_units: ClassVar[dict[str, str]] = {}
 
     def force_function(self):
         """The compiled force function the composer calls for this part: the class's ``force``,

@@ -98,6 +98,17 @@ class EEPA(LawPart):
     loading_stiffness: float | None = None
     damping_scale: float = 1.0
 
+    # unit, range and meaning of each parameter (the case-file reference)
+    parameter_units = {
+        "plasticity_ratio": "dimensionless, in [0, 1); λ_p",
+        "exponent": "dimensionless, in [1, 2]; n of the loading branch",
+        "adhesion_exponent": "dimensionless, in (0, 3]; χ of the adhesive branch",
+        "pull_off_force": "N, ≥ 0; constant pull-off f0",
+        "surface_energy": "J/m², ≥ 0; Δγ; 0 when adhesion_stiffness is given",
+        "adhesion_stiffness": "N/m^χ, ≥ 0; k_adh; null: from surface_energy",
+        "loading_stiffness": "N/m^n, > 0; k1; null: (4/3) E* R*^(2-n)",
+        "damping_scale": "dimensionless, ≥ 0; multiplies the restitution damping; 0: none",
+    }
     kind = "normal"
     name = "eepa"
     properties = ("youngs_eff", "damping_ratio", "stiffness", "plasticity_ratio", "exponent",

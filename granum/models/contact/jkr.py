@@ -101,6 +101,11 @@ class JKR(LawPart):
     work_of_adhesion: float = 0.05
     damping_scale: float = 1.0
 
+    # unit, range and meaning of each parameter (the case-file reference)
+    parameter_units = {
+        "work_of_adhesion": "J/m², > 0; Γ, pull-off (3/2) π Γ R*",
+        "damping_scale": "dimensionless, ≥ 0; multiplies the restitution damping; 0: none",
+    }
     kind = "normal"
     name = "jkr"
     properties = ("youngs_eff", "damping_ratio", "work", "damping_scale")

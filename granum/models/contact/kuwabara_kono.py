@@ -48,6 +48,12 @@ class KuwabaraKono(LawPart):
     exponent: float = 0.5
     allow_attraction: bool = True
 
+    # unit, range and meaning of each parameter (the case-file reference)
+    parameter_units = {
+        "dissipative_constant": "s, > 0; A; or damping",
+        "damping": "N·s/m^{1+α}, > 0; c_n; or dissipative_constant",
+        "exponent": "dimensionless, in [0, 1]; α of the dissipative force",
+    }
     kind = "normal"
     name = "kuwabara_kono"
     properties = ("youngs_eff", "dissipative_constant", "damping", "exponent", "attraction")

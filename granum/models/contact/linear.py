@@ -56,6 +56,12 @@ class Linear(LawPart):
     damping: float | None = None
     allow_attraction: bool = True
 
+    # unit, range and meaning of each parameter (the case-file reference)
+    parameter_units = {
+        "stiffness": "N/m, > 0; k_n; or contact_time",
+        "contact_time": "s, > 0; the contact duration that sets k_n; or stiffness",
+        "damping": "N·s/m, ≥ 0; c_n; null: from the restitution",
+    }
     kind = "normal"
     name = "linear"
     properties = ("damping_ratio", "stiffness", "contact_time", "damping", "attraction")

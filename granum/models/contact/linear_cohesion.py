@@ -33,6 +33,10 @@ class LinearCohesion(LawPart):
 
     energy_density: float = 0.0
 
+    # unit, range and meaning of each parameter (the case-file reference)
+    parameter_units = {
+        "energy_density": "J/m³, ≥ 0; cohesion energy density k in F = -k π δ R*",
+    }
     kind = "cohesion"
     name = "linear_cohesion"
     properties = ("energy_density",)

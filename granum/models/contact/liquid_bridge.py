@@ -82,6 +82,15 @@ class LiquidBridge(LawPart):
     viscosity: float = 0.0
     min_separation: float | None = None
 
+    # unit, range and meaning of each parameter (the case-file reference)
+    parameter_units = {
+        "surface_tension": "N/m, > 0; γ of the liquid, water 0.072",
+        "bridge_volume": "m³, > 0; liquid volume V of one bridge",
+        "contact_angle": "degrees, in [0, 90); θ of the liquid on the solid",
+        "viscosity": "Pa·s, ≥ 0; η of the liquid, water 1e-3; 0: no lubrication force",
+        "min_separation": "m, > 0; s_min bounding the gap of the viscous force, with viscosity "
+                          "> 0 only; null: 0.001 R*",
+    }
     kind = "cohesion"
     name = "liquid_bridge"
     properties = ("surface_tension", "cos_angle", "volume", "viscosity", "min_separation",

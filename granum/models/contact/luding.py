@@ -85,6 +85,15 @@ class Luding(LawPart):
     plasticity_depth: float | None = None
     viscous_damping_ratio: float = 0.0
 
+    # unit, range and meaning of each parameter (the case-file reference)
+    parameter_units = {
+        "loading_stiffness": "N/m, > 0; k1; or loading_modulus",
+        "loading_modulus": "Pa, > 0; k1 / R*; or loading_stiffness",
+        "unloading_ratio": "dimensionless, > 1; k̂2 / k1; null: 1/e² from the restitution",
+        "adhesion_ratio": "dimensionless, ≥ 0; k_c / k1",
+        "plasticity_depth": "dimensionless, in (0, 1]; φ_f; null: constant k2 = k̂2",
+        "viscous_damping_ratio": "dimensionless, in [0, 1); fraction of the critical damping",
+    }
     kind = "normal"
     name = "luding"
     properties = ("restitution", "stiffness", "modulus", "unloading_ratio", "adhesion_ratio",

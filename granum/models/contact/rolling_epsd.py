@@ -90,6 +90,12 @@ class EPSDRolling(LawPart):
     damping_ratio: float = 0.0
     plastic_damping: float = 0.0
 
+    # unit, range and meaning of each parameter (the case-file reference)
+    parameter_units = {
+        "damping_ratio": "dimensionless, in [0, 1]; η_r, fraction of the critical rolling damping",
+        "plastic_damping": "dimensionless, in [0, 1]; Ai's f: 1 keeps the dashpot once the "
+                           "spring is mobilised, 0 drops it; needs damping_ratio > 0",
+    }
     kind = "rolling"
     name = "epsd"
     properties = ("rolling_friction", "damping_ratio_r", "plastic_damping")

@@ -21,7 +21,6 @@ from ...errors import ConfigurationError, require_positive
 from ...kernels.tangential import project_spring, spring_dashpot_capped
 from .base import LawPart, register
 
-
 # k_t / k_n giving tangential and normal oscillations of a sphere the same period (module docs)
 DEFAULT_STIFFNESS_RATIO = 2.0 / 7.0
 
@@ -46,6 +45,12 @@ class LinearTangential(LawPart):
     stiffness_ratio: float = DEFAULT_STIFFNESS_RATIO
     damping_scale: float = 1.0
 
+    # unit, range and meaning of each parameter (the case-file reference)
+    parameter_units = {
+        "stiffness": "N/m, > 0; k_t; null: stiffness_ratio × the normal stiffness",
+        "stiffness_ratio": "dimensionless, > 0; k_t / k_n, when stiffness is null",
+        "damping_scale": "dimensionless, ≥ 0; multiplies the restitution damping; 0: none",
+    }
     kind = "tangential"
     name = "linear"
     properties = ("friction", "damping_ratio", "stiffness", "stiffness_ratio", "damping_scale")

@@ -109,6 +109,11 @@ class ThorntonNing(LawPart):
     yield_pressure: float = 1e7
     work_of_adhesion: float = 0.0
 
+    # unit, range and meaning of each parameter (the case-file reference)
+    parameter_units = {
+        "yield_pressure": "Pa, > 0; limiting contact pressure p_y",
+        "work_of_adhesion": "J/m², ≥ 0; Γ; 0: Thornton's non-adhesive model",
+    }
     kind = "normal"
     name = "thornton_ning"
     properties = ("youngs_eff", "work", "yield_pressure")

@@ -52,6 +52,12 @@ class VanDerWaals(LawPart):
     min_separation: float = DEFAULT_MIN_SEPARATION
     cutoff: float | None = None
 
+    # unit, range and meaning of each parameter (the case-file reference)
+    parameter_units = {
+        "hamaker": "J, > 0; the Hamaker constant A, typically 1e-21 to 1e-18",
+        "min_separation": "m, > 0; s_min, where the force stops growing",
+        "cutoff": "m, > min_separation; null: √1000 × min_separation",
+    }
     kind = "cohesion"
     name = "van_der_waals"
     properties = ("hamaker", "min_separation", "cutoff")
