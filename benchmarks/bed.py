@@ -47,7 +47,7 @@ def bed_particles(seed: int = SEED):
     from granum.insertion import lattice_fill
 
     upper = (LATTICE[0] * SPACING, LATTICE[1] * SPACING, LATTICE[2] * SPACING)
-    return lattice_fill((0.0, 0.0, 0.0), upper, SPACING, {"distribution": "uniform",
+    return lattice_fill((0.0, 0.0, 0.0), upper, SPACING, {"type": "uniform",
                         "low": RADIUS[0], "high": RADIUS[1]}, seed=seed, jitter=0.45)
 
 

@@ -23,30 +23,30 @@ interactions:
 walls:
   # floor at z = 30 mm with the orifice, wall up to z = 130 mm
   - type: mesh
-    mesh: {part: flat_bottom_hopper, diameter: 0.07, height: 0.1, orifice_diameter: 0.022,
+    mesh: {type: flat_bottom_hopper, diameter: 0.07, height: 0.1, orifice_diameter: 0.022,
            center: [0.0, 0.0, 0.03], segments: 64}
     material: steel
     label: hopper
   # the gate under the orifice, pulled away along +x from t = 0.5 s to 0.55 s
   - type: mesh
-    mesh: {part: rectangle, center: [0.0, 0.0, 0.0295], normal: [0.0, 0.0, 1.0],
+    mesh: {type: rectangle, center: [0.0, 0.0, 0.0295], normal: [0.0, 0.0, 1.0],
            size: [0.032, 0.032]}
     material: steel
     label: gate
-    motion: {motion: translation, velocity: [1.0, 0.0, 0.0], start: 0.5, stop: 0.55}
+    motion: {type: translation, velocity: [1.0, 0.0, 0.0], start: 0.5, stop: 0.55}
 factories:
   # beads rain into the silo from its upper part for 0.4 s
-  - region: {region: cylinder, base: [0.0, 0.0, 0.09], axis: [0.0, 0.0, 1.0], radius: 0.03,
+  - region: {type: cylinder, base: [0.0, 0.0, 0.09], axis: [0.0, 0.0, 1.0], radius: 0.03,
              height: 0.03}
     material: glass
-    radius: {distribution: uniform, low: 1.9e-3, high: 2.1e-3}
+    radius: {type: uniform, low: 1.9e-3, high: 2.1e-3}
     rate: 5000.0
     total: 2000
     interval: 0.005
     velocity: [0.0, 0.0, -0.5]
 outlets:
   # a sink under the hopper: everything that has fallen through the orifice
-  - region: {region: box, lower: [-0.05, -0.05, 0.0], upper: [0.05, 0.05, 0.012]}
+  - region: {type: box, lower: [-0.05, -0.05, 0.0], upper: [0.05, 0.05, 0.012]}
     interval: 0.002
 run: {until: 1.2}
 outputs:

@@ -29,7 +29,7 @@ particles:
     lower: [0.004, 0.004, 0.10]
     upper: [0.096, 0.096, 0.295]
     count: 2000
-    radius: {distribution: normal, mean: 3.3e-3, std: 0.15e-3}
+    radius: {type: normal, mean: 3.3e-3, std: 0.15e-3}
     material: soybean
 run: {until: 0.6}
 outputs:

@@ -30,7 +30,7 @@ particles:
     upper: [0.0835, 0.0835, 0.2]
     spacing: 0.008
     jitter: 0.5
-    radius: {distribution: normal, mean: 3.3e-3, std: 0.15e-3}
+    radius: {type: normal, mean: 3.3e-3, std: 0.15e-3}
     material: soybean
 run: {until: 0.4}
 outputs:

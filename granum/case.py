@@ -10,7 +10,7 @@ top-level scalars         ``granum.Simulation(domain=, gravity=, dt=, integrator
                           skin=, seed=, threads=, ...)``
 ``domain``                ``granum.Box(lower, upper)``
 ``contact``               ``granum.ContactModel(normal=, tangential=, rolling=, cohesion=)``;
-                          each part a law name or ``{law: name, **parameters}``
+                          each part a law name or ``{type: name, **parameters}``
 ``materials[]``           ``sim.add_material(granum.Material(name, density, ...))``
 ``default_interaction``   ``sim.set_default_interaction(restitution, friction, ...)``
 ``interactions[]``        ``sim.set_interaction(first, second, restitution=, ..., contact=)``
@@ -80,8 +80,8 @@ from pydantic import (
 from .errors import GranumError
 
 __all__ = [
-    "CaseError", "Issue", "load_case", "validate_case", "build_simulation", "simulation_to_case",
-    "write_case", "normalize_case", "case_hash", "reference_markdown", "schema",
+    "CaseError", "Issue", "OldSpellingWarning", "load_case", "validate_case",
+    "build_simulation", "simulation_to_case", "write_case", "normalize_case", "case_hash", "reference_markdown", "schema",
 ]
 
 
@@ -349,12 +349,12 @@ def _motion_models():
     from .walls.motion import MOTIONS
 
     return [_signature_model(f"Motion{_title(name)}", cls.__init__, name, _summary(cls),
-                             tag=("motion", name))
+                             tag=("type", name))
             for name, cls in MOTIONS.items() if name != "composed"]
 
 
 MOTION_MODELS = _motion_models()
-SingleMotion = Annotated[_union(MOTION_MODELS), Field(discriminator="motion")]
+SingleMotion = Annotated[_union(MOTION_MODELS), Field(discriminator="type")]
 
 
 def _motion_shape(value):
@@ -373,7 +373,7 @@ MotionType = Union[Annotated[Union[  # noqa: UP007 - Annotated members need the 
 
 _WALL_MOTION_FIELDS = {
     "motion": (MotionType, _field(
-        "prescribed motion (granum.walls.motion): {motion: translation|rotation|vibration|"
+        "prescribed motion (granum.walls.motion): {type: translation|rotation|vibration|"
         "table, ...}, or a list of them applied one after another (Composed); null: fixed",
         None)),
     "velocity": (Vector3, _field("surface velocity (m/s) of a wall without motion (a belt): "
@@ -442,7 +442,7 @@ def _part_models():
     from .walls.parts import PARTS
 
     return [_signature_model(f"Part{_title(name)}", function, name, _summary(function),
-                             tag=("part", name)) for name, function in PARTS.items()]
+                             tag=("type", name)) for name, function in PARTS.items()]
 
 
 PART_MODELS = _part_models()
@@ -452,17 +452,17 @@ def _mesh_source(value):
     from .walls.parts import PARTS
 
     if isinstance(value, BaseModel):  # a validated case being dumped
-        return getattr(value, "part", "from_file")
+        return getattr(value, "type", "from_file")
     if not isinstance(value, dict):
         return None
     if "file" in value:
         return "from_file"
-    return value.get("part") if value.get("part") in PARTS else None
+    return value.get("type") if value.get("type") in PARTS else None
 
 
 MeshSource = Annotated[Union[  # noqa: UP007 - Annotated members need the Union form
     Annotated[MeshFileSpec, Tag("from_file")],
-    *[Annotated[m, Tag(m.model_fields["part"].annotation.__args__[0])] for m in PART_MODELS]],
+    *[Annotated[m, Tag(m.model_fields["type"].annotation.__args__[0])] for m in PART_MODELS]],
     Discriminator(_mesh_source, custom_error_type="granum_mesh",
                   custom_error_message="a mesh file or a part")]
 
@@ -473,7 +473,7 @@ def _mesh_wall_model():
     return _signature_model("MeshSpec", MeshWall.__init__, "mesh wall", _summary(MeshWall)
                             + " (``granum.walls.mesh``).", tag=("type", "mesh"), fields={
         "mesh": (MeshSource, _field("the triangles: {file: path, scale: 1} (an STL/OBJ file) "
-                                    "or {part: name, ...} (granum.walls.parts)")),
+                                    "or {type: part name, ...} (granum.walls.parts)")),
         "material": (str, _field("name of the wall's material")),
         **_WALL_MOTION_FIELDS})
 
@@ -486,13 +486,13 @@ def _region_models():
     from .insertion.region import BoxRegion, CylinderRegion
 
     return [_signature_model(f"Region{_title(cls.name)}", cls.__init__, f"{cls.name} region",
-                             _summary(cls), tag=("region", cls.name))
+                             _summary(cls), tag=("type", cls.name))
             for cls in (BoxRegion, CylinderRegion)]
 
 
 REGION_MODELS = _region_models()
-RegionType = Annotated[_union(REGION_MODELS), Field(discriminator="region")]
-_REGION_FIELD = (RegionType, _field("{region: box, lower, upper} or {region: cylinder, base, "
+RegionType = Annotated[_union(REGION_MODELS), Field(discriminator="type")]
+_REGION_FIELD = (RegionType, _field("{type: box, lower, upper} or {type: cylinder, base, "
                                     "axis, radius, height} (granum.insertion.make_region)"))
 
 
@@ -565,7 +565,7 @@ def _tagged_union(models: list, tag_key: str):
 
 
 def _law_name_to_mapping(value):
-    return {"law": value} if isinstance(value, str) else value
+    return {"type": value} if isinstance(value, str) else value
 
 
 def _law_union(kind: str):
@@ -575,8 +575,8 @@ def _law_union(kind: str):
     for name in sorted(_REGISTRY[kind]):
         cls = _REGISTRY[kind][name]
         summary = (cls.__doc__ or name).strip().splitlines()[0]
-        models.append(_dataclass_model(cls, "law", name, f"{kind.title()}Law", summary))
-    union = _tagged_union(models, "law")
+        models.append(_dataclass_model(cls, "type", name, f"{kind.title()}Law", summary))
+    union = _tagged_union(models, "type")
     if union is None:
         return None, []
     return Annotated[union, BeforeValidator(_law_name_to_mapping)], models
@@ -584,7 +584,7 @@ def _law_union(kind: str):
 
 def _radius_tag(value):
     if isinstance(value, BaseModel):  # a validated case being dumped
-        return value.distribution
+        return value.type
     if isinstance(value, bool):
         return None
     if isinstance(value, (int, float)):
@@ -592,7 +592,7 @@ def _radius_tag(value):
     if isinstance(value, dict):
         from .distributions import _DISTRIBUTIONS
 
-        name = value.get("distribution")
+        name = value.get("type")
         return name if name in _DISTRIBUTIONS else None
     return None
 
@@ -603,13 +603,13 @@ def _distribution_models():
     models = []
     for name, cls in _DISTRIBUTIONS.items():
         summary = (cls.__doc__ or name).strip().splitlines()[0]
-        models.append(_dataclass_model(cls, "distribution", name, "Distribution", summary))
+        models.append(_dataclass_model(cls, "type", name, "Distribution", summary))
     return models
 
 
 def _radius_type(models):
     members = [Annotated[Annotated[float, Field(gt=0.0, allow_inf_nan=False)], Tag("number")]]
-    members += [Annotated[m, Tag(m.model_fields["distribution"].annotation.__args__[0])]
+    members += [Annotated[m, Tag(m.model_fields["type"].annotation.__args__[0])]
                 for m in models]
     return Annotated[_union(members), Discriminator(
         _radius_tag, custom_error_type="granum_radius",
@@ -701,8 +701,8 @@ class _Schema:
                 description = f"{kind} law: none registered yet (null)"
             else:
                 annotation = union if kind == "normal" else union | None
-                names = ", ".join(m.model_fields["law"].annotation.__args__[0] for m in models)
-                description = (f"{kind} law: a name or {{law: name, parameters}}; one of {names}"
+                names = ", ".join(m.model_fields["type"].annotation.__args__[0] for m in models)
+                description = (f"{kind} law: a name or {{type: name, parameters}}; one of {names}"
                                + ("" if kind == "normal" else "; null for none"))
             contact_fields[kind] = (annotation, Field(default, description=description))
         self.contact = create_model("ContactSpec", __config__=STRICT,
@@ -1032,24 +1032,24 @@ def _issue_from(error: dict, data, root) -> Issue:
 
         names = list(_DISTRIBUTIONS)
         if isinstance(value, dict):
-            name = value.get("distribution")
-            return Issue(f"{path}.distribution", f"{_show(name)} is not allowed: one of "
+            name = value.get("type")
+            return Issue(f"{path}.type", f"{_show(name)} is not allowed: one of "
                                                  f"{', '.join(names)}{_suggest(name, names)}")
         return Issue(path, f"{_show(value)} is not allowed: a radius in m (a number > 0) or a "
-                           f"size distribution {{distribution: {'|'.join(names)}, ...}}")
+                           f"size distribution {{type: {'|'.join(names)}, ...}}")
     if kind == "granum_mesh":
         from .walls.parts import PARTS
 
         names = list(PARTS)
-        if isinstance(value, dict) and "part" in value:
-            name = value["part"]
-            return Issue(f"{path}.part", f"{_show(name)} is not allowed: one of "
+        if isinstance(value, dict) and "type" in value:
+            name = value["type"]
+            return Issue(f"{path}.type", f"{_show(name)} is not allowed: one of "
                                          f"{', '.join(names)}{_suggest(name, names)}")
         return Issue(path, f"{_show(value)} is not allowed: a mesh file {{file: path, scale: 1}} "
-                           f"or a part {{part: {'|'.join(names)}, ...}}")
+                           f"or a part {{type: {'|'.join(names)}, ...}}")
     if kind == "granum_motion":
-        names = [m.model_fields["motion"].annotation.__args__[0] for m in MOTION_MODELS]
-        return Issue(path, f"{_show(value)} is not allowed: a motion {{motion: "
+        names = [m.model_fields["type"].annotation.__args__[0] for m in MOTION_MODELS]
+        return Issue(path, f"{_show(value)} is not allowed: a motion {{type: "
                            f"{'|'.join(names)}, ...}}, a list of them (applied one after "
                            "another) or null")
     if kind == "literal_error":
@@ -1068,11 +1068,88 @@ def _issue_from(error: dict, data, root) -> Issue:
                        + (f" ({unit.group(1)})" if unit else ""))
 
 
+# -- one spelling for the key that names a kind ------------------------------------------------
+class OldSpellingWarning(FutureWarning):
+    """A case names a kind with an older key (``law:``, ``motion:``, ``region:``, ``part:``,
+    ``distribution:``) instead of ``type:``. A FutureWarning, not a DeprecationWarning: Python
+    hides those outside ``__main__``, and this one is meant for the person writing the case."""
+
+
+def _kind_mappings(data: dict):
+    """``(key path, mapping, old key)`` of every mapping of a case that names a kind."""
+    def items(key):
+        value = data.get(key)
+        return list(enumerate(value)) if isinstance(value, list) else []
+
+    def contact(path, value):
+        if isinstance(value, dict):
+            for kind in ("normal", "tangential", "rolling", "cohesion"):
+                yield f"{path}.{kind}", value.get(kind), "law"
+
+    yield from contact("contact", data.get("contact"))
+    for i, entry in items("interactions"):
+        if isinstance(entry, dict):
+            yield from contact(f"interactions[{i}].contact", entry.get("contact"))
+    for i, entry in items("walls"):
+        if not isinstance(entry, dict):
+            continue
+        motion = entry.get("motion")
+        if isinstance(motion, list):
+            for j, part in enumerate(motion):
+                yield f"walls[{i}].motion[{j}]", part, "motion"
+        else:
+            yield f"walls[{i}].motion", motion, "motion"
+        yield f"walls[{i}].mesh", entry.get("mesh"), "part"
+    for key in ("particles", "factories"):
+        for i, entry in items(key):
+            if isinstance(entry, dict):
+                yield f"{key}[{i}].radius", entry.get("radius"), "distribution"
+    for key in ("factories", "outlets"):
+        for i, entry in items(key):
+            if isinstance(entry, dict):
+                yield f"{key}[{i}].region", entry.get("region"), "region"
+
+
+def _one_spelling(data: dict, origin) -> dict:
+    """``data`` with every kind named by ``type`` (the one key for it in a case file): an older
+    key still works, with an :class:`OldSpellingWarning` naming its path and the new spelling;
+    a mapping with both is refused. Copies what it changes; ``data`` is left as it is."""
+    import copy
+    import warnings
+
+    found = [(path, old) for path, value, old in _kind_mappings(data)
+             if isinstance(value, dict) and old in value]
+    if not found:
+        return data
+    out = copy.deepcopy(data)
+    issues, notes = [], []
+    for path, mapping, old in _kind_mappings(out):
+        if not isinstance(mapping, dict) or old not in mapping:
+            continue
+        if "type" in mapping:
+            issues.append(Issue(f"{path}.{old}", f"{_show(mapping[old])} is not allowed beside "
+                                                 f"type: {_show(mapping['type'])}: name the kind "
+                                                 f"once, with type ({old}: is its old spelling)"))
+            continue
+        items = list(mapping.items())
+        mapping.clear()
+        mapping.update({("type" if k == old else k): v for k, v in items})
+        notes.append(f"{path}.{old}: write {path}.type ({old}: is the old spelling of type:, "
+                     f"which every section of a case file now uses)")
+    if issues:
+        raise CaseError(issues, origin)
+    where = f"case file {origin}" if origin else "case"
+    warnings.warn(f"{where} uses {len(notes)} old spelling{'s' if len(notes) != 1 else ''} "
+                  "(still read):\n  - " + "\n  - ".join(notes), OldSpellingWarning, stacklevel=3)
+    return out
+
+
 # -- loading and validating -------------------------------------------------------------------
 def load_case(source) -> tuple[dict, str | None]:
-    """The case mapping from a path (YAML) or a mapping, and its origin (path) if any."""
+    """The case mapping from a path (YAML) or a mapping, and its origin (path) if any; kinds
+    named with an older key than ``type`` are renamed, with a warning (:func:`_one_spelling`)."""
     if isinstance(source, dict):
-        return source, None
+        return _one_spelling(source, None), None
     path = Path(source)
     try:
         text = path.read_text()
@@ -1092,7 +1169,7 @@ def load_case(source) -> tuple[dict, str | None]:
     repeated = _repeated_keys(yaml.compose(text, Loader=yaml.SafeLoader))
     if repeated:
         raise CaseError(repeated, str(path))
-    return data, str(path)
+    return _one_spelling(data, str(path)), str(path)
 
 
 def _repeated_keys(node, path: str = "", seen=None) -> list[Issue]:
@@ -1246,7 +1323,7 @@ def _mesh_from(source, folder: Path):
     if isinstance(source, MeshFileSpec):
         return read_mesh(_mesh_path(source.file, folder), source.scale)
     params = source.model_dump()
-    return PARTS[params.pop("part")](**params)
+    return PARTS[params.pop("type")](**params)
 
 
 def _mesh_issues(path, source, folder: Path) -> list[Issue]:
@@ -1311,7 +1388,7 @@ def _cross_check(spec, issues: list[Issue], folder: Path) -> None:
             if part is None or isinstance(part, str):
                 continue
             params = part.model_dump()
-            name = params.pop("law")
+            name = params.pop("type")
             try:
                 law_class(kind, name)(**params)
             except ConfigurationError as error:
@@ -1426,7 +1503,7 @@ def _cross_check(spec, issues: list[Issue], folder: Path) -> None:
         note_radius(entry.material, bounds[0])
         low, high = region.bounds()
         issues.extend(_outside_domain(f"{path}.region", low, high, domain, "a factory's region",
-                                      corners=entry.region.region == "box"))
+                                      corners=entry.region.type == "box"))
         size = float(np.min(high - low))
         if 2.0 * bounds[1] > size:
             issues.append(Issue(f"{path}.radius", f"largest radius {bounds[1]:.4g} m is not "
@@ -1781,11 +1858,11 @@ def _plain(value):
 
 
 def law_to_case(part):
-    """A law part as a case value: its name, or ``{law: name, **parameters}`` when a
+    """A law part as a case value: its name, or ``{type: name, **parameters}`` when a
     parameter differs from its default."""
     if part is None:
         return None
-    out = {"law": part.name}
+    out = {"type": part.name}
     default = type(part)() if _has_defaults(type(part)) else None
     for f in dataclasses.fields(part):
         value = getattr(part, f.name)
@@ -1818,7 +1895,7 @@ def distribution_to_case(distribution):
     distribution = make_distribution(distribution)
     if isinstance(distribution, Constant):
         return float(distribution.value)
-    out = {"distribution": distribution.name}
+    out = {"type": distribution.name}
     for f in dataclasses.fields(distribution):
         out[f.name] = _plain(getattr(distribution, f.name))
     return out
@@ -1869,7 +1946,7 @@ def _given_to_case(function, arguments: dict, convert: dict | None = None) -> di
 
 
 def motion_to_case(motion):
-    """A wall motion as a case value: ``{motion: name, ...}`` with the arguments it was made
+    """A wall motion as a case value: ``{type: name, ...}`` with the arguments it was made
     with, a list for a :class:`granum.Composed` one, None for none. Raises TypeError for a
     motion class the case schema does not know."""
     from .walls.motion import MOTIONS, Composed, make_motion
@@ -1881,17 +1958,17 @@ def motion_to_case(motion):
         return [motion_to_case(m) for m in motion.motions]
     if MOTIONS.get(motion.name) is not type(motion) or not hasattr(motion, "arguments"):
         raise TypeError(f"{type(motion).__name__} is not a motion of granum.walls.motion")
-    return {"motion": motion.name, **_given_to_case(type(motion).__init__, motion.arguments)}
+    return {"type": motion.name, **_given_to_case(type(motion).__init__, motion.arguments)}
 
 
 def region_to_case(region) -> dict:
-    """A factory's or outlet's region as ``{region: box|cylinder, ...}``."""
+    """A factory's or outlet's region as ``{type: box|cylinder, ...}``."""
     from .insertion import BoxRegion, CylinderRegion, make_region
 
     region = make_region(region)
     if type(region) not in (BoxRegion, CylinderRegion):
         raise TypeError(f"{type(region).__name__} is not a region of granum.insertion")
-    return {"region": region.name, **_given_to_case(type(region).__init__, region.arguments)}
+    return {"type": region.name, **_given_to_case(type(region).__init__, region.arguments)}
 
 
 def _mesh_source_to_case(source) -> dict:
@@ -1900,8 +1977,8 @@ def _mesh_source_to_case(source) -> dict:
     if "file" in source:
         return {"file": source["file"]} if source["scale"] == 1.0 else dict(source)
     arguments = dict(source)
-    name = arguments.pop("part")
-    return {"part": name, **_given_to_case(PARTS[name], arguments)}
+    name = arguments.pop("part", None) or arguments.pop("type")
+    return {"type": name, **_given_to_case(PARTS[name], arguments)}
 
 
 def _walls_to_case(simulation) -> list[dict]:
@@ -2278,7 +2355,7 @@ def _doc(obj) -> str:
 
 
 def _variant_sections(models, key: str) -> list[str]:
-    """Reference sections of the variants of a tagged mapping (``motion: rotation``, ...)."""
+    """Reference sections of the variants of a tagged mapping (``type: rotation``, ...)."""
     out = []
     for model in models:
         tag = _tag_of(model, key)
@@ -2303,6 +2380,12 @@ def reference_markdown() -> str:
         "running it; an error names the key path (`walls[2].radius`), the value and what is "
         "allowed, and suggests the nearest key for a misspelt one.",
         "",
+        "Every mapping that names a kind (a wall, a law, a motion, a part, a region, a size "
+        "distribution, a writer) names it with `type:`. The older keys `law:`, `motion:`, "
+        "`part:`, `region:` and `distribution:` are still read, with a warning naming each key "
+        "path and its new spelling; a mapping that gives both is refused. Every number states "
+        "its unit (SI) or `dimensionless` or `count`, and its range.",
+        "",
         "## Top level — `granum.Simulation(...)` and the composition calls",
         "",
         *_table(s.root),
@@ -2314,7 +2397,7 @@ def reference_markdown() -> str:
         "## `contact` — `granum.ContactModel(normal, tangential, rolling, cohesion)`",
         "",
         "Also the `contact` of an interaction. Each part is a law name (`normal: hertz`) or a "
-        "mapping `{law: name, parameter: value, ...}`.",
+        "mapping `{type: name, parameter: value, ...}`.",
         "",
         *_table(s.contact),
         "",
@@ -2324,10 +2407,10 @@ def reference_markdown() -> str:
         if not models:
             out += ["None registered yet.", ""]
         for model in models:
-            out += [f"#### `law: {_tag_of(model, 'law')}` — "
+            out += [f"#### `type: {_tag_of(model, 'type')}` — "
                     f"`granum.{model.__granum_class__.__name__}`", "", _doc(model), ""]
             if len(model.model_fields) > 1:
-                out += [*_table(model, skip=("law",)), ""]
+                out += [*_table(model, skip=("type",)), ""]
             else:
                 out += ["No parameters.", ""]
     out += [
@@ -2354,20 +2437,20 @@ def reference_markdown() -> str:
     out += ["### `mesh` — a mesh file or a part (`granum.walls.parts`)", "",
             "`{file: path, scale: 1}` reads an STL or OBJ file (`granum.read_mesh(path, scale)`; "
             "a relative path is relative to the case file's folder, and `granum check` reads it). "
-            "`{part: name, ...}` generates a machine part with its arguments "
+            "`{type: part name, ...}` generates a machine part with its arguments "
             "(`granum.walls.parts.<name>(...)`). A case written from a simulation names the file "
             "by its absolute path; the case hash covers the file's contents, not its path.", "",
             "#### `file` — `granum.read_mesh(path, scale)`", "", _doc(MeshFileSpec), "",
             *_table(MeshFileSpec), ""]
     for model in PART_MODELS:
-        tag = _tag_of(model, "part")
-        out += [f"#### `part: {tag}` — `granum.walls.parts.{tag}(...)`", "", _doc(model), "",
-                *_table(model, skip=("part",)), ""]
+        tag = _tag_of(model, "type")
+        out += [f"#### `type: {tag}` — `granum.walls.parts.{tag}(...)`", "", _doc(model), "",
+                *_table(model, skip=("type",)), ""]
     out += ["### `motion` — `granum.walls.motion` (`make_motion`)", "",
-            "A mapping `{motion: name, ...}` or a list of them, applied one after another "
+            "A mapping `{type: name, ...}` or a list of them, applied one after another "
             "(`granum.Composed`: a tine spinning about its axis carried along a field). Every "
             "motion starts at `start` (s); before it the wall rests in its reference pose.", ""]
-    out += _variant_sections(MOTION_MODELS, "motion")
+    out += _variant_sections(MOTION_MODELS, "type")
     out += ["## `particles[]`", "", "Applied in order; each entry has a `type`.", ""]
     calls = {"random": "sim.fill_random(...)", "lattice": "sim.fill_lattice(...)",
              "explicit": "sim.add_particles(...)"}
@@ -2379,9 +2462,9 @@ def reference_markdown() -> str:
             "A number is a single size. A mapping names a `distribution`:", ""]
     for model in s.distributions:
         cls = model.__granum_class__
-        out += [f"#### `distribution: {_tag_of(model, 'distribution')}` — "
+        out += [f"#### `type: {_tag_of(model, 'type')}` — "
                 f"`granum.{cls.__name__}`", "", _doc(model), "",
-                *_table(model, skip=("distribution",)), ""]
+                *_table(model, skip=("type",)), ""]
     out += ["## `factories[]` — `sim.add_factory(granum.Factory(...))`", "",
             _doc(s.factory) + " Its counts (`factory.inserted`, `inserted_mass`) and random "
             "state are kept in checkpoints, so a resumed run inserts the same particles.", "",
@@ -2392,7 +2475,7 @@ def reference_markdown() -> str:
             "### `region` — `granum.insertion.make_region`", "",
             "A factory's region must lie inside the domain, clear of the walls (checked when "
             "the run starts).", ""]
-    out += _variant_sections(REGION_MODELS, "region")
+    out += _variant_sections(REGION_MODELS, "type")
     out += ["## `run` — `sim.run(steps=)` or `sim.run(until=)`", "", _doc(RunSpec), "",
             *_table(RunSpec), "",
             "## `outputs[]` — `sim.add_output(writer)`", "",

@@ -7,7 +7,7 @@ from typing import ClassVar
 
 import numpy as np
 
-from .errors import ConfigurationError, UnknownNameError, require_positive
+from .errors import ConfigurationError, UnknownNameError, pop_kind, require_positive
 
 
 class Distribution:
@@ -26,7 +26,7 @@ class Distribution:
         raise NotImplementedError
 
     def to_dict(self) -> dict:
-        return {"distribution": self.name, **self.__dict__}
+        return {"type": self.name, **self.__dict__}
 
 
 @dataclass(frozen=True)
@@ -182,14 +182,15 @@ _DISTRIBUTIONS = {cls.name: cls for cls in (Constant, Uniform, Normal, LogNormal
 
 
 def make_distribution(spec) -> Distribution:
-    """A distribution from an instance, a number (constant) or ``{"distribution": name, ...}``."""
+    """A distribution from an instance, a number (constant) or ``{"type": name, ...}`` (also
+    spelt ``{"distribution": name, ...}``)."""
     if isinstance(spec, Distribution):
         return spec
     if isinstance(spec, (int, float)):
         return Constant(float(spec))
     if isinstance(spec, dict):
         params = dict(spec)
-        name = params.pop("distribution", None)
+        name = pop_kind(params, "distribution", "radius")
         if name not in _DISTRIBUTIONS:
             raise UnknownNameError("size distribution", str(name), _DISTRIBUTIONS)
         return _DISTRIBUTIONS[name](**params)

@@ -56,6 +56,17 @@ class SimulationError(GranumError, RuntimeError):
     """The run became invalid (NaN in the state, ...); the message names step and particle."""
 
 
+def pop_kind(params: dict, old_key: str, where: str):
+    """Pop the name of a kind from a mapping: ``type`` (the one spelling of case files), or
+    the older ``old_key`` (``law``, ``motion``, ``region``, ``distribution``, ``part``), which
+    still works; both at once are refused."""
+    new, old = params.pop("type", None), params.pop(old_key, None)
+    if new is not None and old is not None:
+        raise ConfigurationError(f"{where}.{old_key}", old, f"left out: give the kind once, as "
+                                                            f"type (type: {new!r} is given)")
+    return new if new is not None else old
+
+
 def is_boolean(value) -> bool:
     """Whether ``value`` is a truth value (``True``, ``numpy.bool_`` or a boolean array): Python
     reads ``True`` as 1, so without this check ``density=True`` would become 1 kg/m³."""

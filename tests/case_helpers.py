@@ -31,7 +31,7 @@ SMALL_CASE = {
     "particles": [
         # a jittered bed resting on the floor (contacts and tangential history from the start)
         {"type": "lattice", "lower": [0.0065, 0.0065, 0.0], "upper": [0.0335, 0.0335, 0.02],
-         "spacing": 0.0068, "jitter": 0.3, "radius": {"distribution": "uniform", "low": 3.2e-3,
+         "spacing": 0.0068, "jitter": 0.3, "radius": {"type": "uniform", "low": 3.2e-3,
                                                       "high": 3.35e-3},
          "material": "soybean"},
         # and beans falling onto it

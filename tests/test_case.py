@@ -34,7 +34,7 @@ def base_case() -> dict:
                    "material": "steel", "open_top": True}],
         "particles": [{"type": "random", "lower": [0.005, 0.005, 0.05],
                        "upper": [0.045, 0.045, 0.095], "count": 20,
-                       "radius": {"distribution": "uniform", "low": 3e-3, "high": 3.5e-3},
+                       "radius": {"type": "uniform", "low": 3e-3, "high": 3.5e-3},
                        "material": "soybean"}],
         "run": {"steps": 20},
         "outputs": [{"type": "series_csv", "every_steps": 10}],
@@ -102,9 +102,9 @@ BAD_INPUTS = [
     ("fill region upside down", _set("particles.0.lower", [0.005, 0.005, 0.099]),
      "particles[0].upper", "greater than lower"),
     ("dt above the Rayleigh limit", _set("dt", 1e-3), "dt", "Rayleigh time step"),
-    ("unknown distribution", _set("particles.0.radius", {"distribution": "normall",
+    ("unknown distribution", _set("particles.0.radius", {"type": "normall",
                                                          "mean": 3e-3, "std": 1e-4}),
-     "particles[0].radius.distribution", "did you mean 'normal'"),
+     "particles[0].radius.type", "did you mean 'normal'"),
     ("distribution high below low", _set("particles.0.radius.high", 2e-3),
      "particles[0].radius.high", "≥ low"),
     ("radius a word", _set("particles.0.radius", "big"), "particles[0].radius",
@@ -123,10 +123,10 @@ BAD_INPUTS = [
      "largest diameter"),
     ("unknown normal law", _set("contact", {"normal": "hertzz"}), "contact.normal",
      "did you mean 'hertz'"),
-    ("law parameter out of range", _set("contact", {"normal": {"law": "linear",
+    ("law parameter out of range", _set("contact", {"normal": {"type": "linear",
                                                                "stiffness": -5}}),
      "contact.normal.stiffness", "> 0"),
-    ("unknown law parameter", _set("contact", {"normal": {"law": "hertz",
+    ("unknown law parameter", _set("contact", {"normal": {"type": "hertz",
                                                           "allow_atraction": True}}),
      "contact.normal.allow_atraction", "did you mean 'allow_attraction'"),
     ("gravity of two numbers", _set("gravity", [0, -9.81]), "gravity", "three numbers"),
@@ -245,7 +245,7 @@ def test_every_registered_law_and_distribution_is_in_the_schema():
 
     s = gc.schema()
     for kind in KINDS:
-        tags = [m.model_fields["law"].annotation.__args__[0] for m in s.laws[kind]]
+        tags = [m.model_fields["type"].annotation.__args__[0] for m in s.laws[kind]]
         assert tags == known_laws(kind)
     assert [m.__granum_class__ for m in s.distributions] == list(_DISTRIBUTIONS.values())
 
@@ -384,3 +384,71 @@ def test_every_numeric_key_states_its_unit():
                     _UNIT.match(unit) for unit in _units_of(field.description)):
                 missing.append(f"{model.__name__}.{name}: {field.description!r}")
     assert not missing, "numeric keys without a unit:\n" + "\n".join(missing)
+
+
+# -- one key names a kind: type (issue #16 item 6) -----------------------------------------------
+def _old_spelling_case() -> dict:
+    """base_case with every kind the older keys named: law, distribution, motion, part, region."""
+    case = base_case()
+    case["contact"] = {"normal": {"law": "hertz"}, "tangential": {"law": "mindlin"}}
+    case["particles"][0]["radius"] = {"distribution": "uniform", "low": 3e-3, "high": 3.5e-3}
+    case["walls"].append({"type": "mesh", "material": "steel", "mesh": {
+        "part": "disc", "center": [0.025, 0.025, 0.002], "normal": [0, 0, 1], "radius": 0.01},
+        "motion": [{"motion": "vibration", "direction": [0, 0, 1], "amplitude": 1e-4,
+                    "frequency": 10.0}]})
+    case["factories"] = [{"region": {"region": "box", "lower": [0.01, 0.01, 0.06],
+                                     "upper": [0.04, 0.04, 0.09]},
+                          "material": "soybean", "radius": 3e-3, "rate": 100.0}]
+    case["outlets"] = [{"region": {"region": "cylinder", "base": [0.025, 0.025, 0.0],
+                                   "axis": [0, 0, 1], "radius": 0.02, "height": 0.004}}]
+    return case
+
+
+def _new_spelling(value):
+    """The same case written with type: everywhere (renaming the older keys by hand)."""
+    if isinstance(value, list):
+        return [_new_spelling(v) for v in value]
+    if isinstance(value, dict):
+        return {("type" if k in ("law", "distribution", "part", "region") and isinstance(v, str)
+                 or (k == "motion" and isinstance(v, str)) else k): _new_spelling(v)
+                for k, v in value.items()}
+    return value
+
+
+def test_old_spellings_load_to_the_same_simulation_and_warn():
+    old = _old_spelling_case()
+    new = _new_spelling(old)
+    assert "law" not in str(new) and "'distribution'" not in str(new)
+    with pytest.warns(gc.OldSpellingWarning) as caught:
+        old_normal = gc.normalize_case(old)
+    text = str(caught[0].message)
+    for path, key in [("contact.normal", "law"), ("particles[0].radius", "distribution"),
+                      ("walls[1].mesh", "part"), ("walls[1].motion[0]", "motion"),
+                      ("factories[0].region", "region"), ("outlets[0].region", "region")]:
+        assert f"{path}.{key}: write {path}.type" in text, path
+    import warnings
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")          # the new spelling warns of nothing
+        assert gc.normalize_case(new) == old_normal
+        assert gc.case_hash(new) == gc.case_hash(copy.deepcopy(new))
+    with pytest.warns(gc.OldSpellingWarning):
+        sim = gc.build_simulation(old)
+    assert gc.simulation_to_case(sim) == gc.simulation_to_case(gc.build_simulation(new))
+    assert old == _old_spelling_case()          # the caller's mapping is left as it was
+
+
+def test_a_kind_named_by_both_spellings_is_refused():
+    case = base_case()
+    case["particles"][0]["radius"]["distribution"] = "normal"
+    with pytest.raises(gc.CaseError) as error:
+        gc.validate_case(case)
+    assert error.value.paths == ["particles[0].radius.distribution"]
+    assert "beside type: 'uniform'" in str(error.value) and "once, with type" in str(error.value)
+
+
+def test_cases_written_back_use_type_only():
+    sim = gc.build_simulation(_new_spelling(_old_spelling_case()))
+    text = gc.dump_case(gc.simulation_to_case(sim))
+    for old in ("law:", "distribution:", "part:", "region: {region", "motion: {motion",
+                "- motion:"):
+        assert old not in text, old

@@ -15,7 +15,7 @@ from granum.walls.motion import MOTIONS
 from granum.walls.parts import PARTS
 from tests.mesh_kernel import needs_mesh_kernel
 
-HOPPER = {"part": "flat_bottom_hopper", "diameter": 0.04, "height": 0.05,
+HOPPER = {"type": "flat_bottom_hopper", "diameter": 0.04, "height": 0.05,
           "orifice_diameter": 0.016, "center": [0, 0, 0.02], "segments": 24}
 
 
@@ -30,7 +30,7 @@ def machine_case() -> dict:
             {"name": "steel", "density": 7850, "youngs_modulus": 2e11, "poisson_ratio": 0.3}],
         "walls": [
             {"type": "mesh", "mesh": dict(HOPPER), "material": "steel", "label": "hopper",
-             "motion": {"motion": "vibration", "direction": [0, 0, 1], "amplitude": 2e-4,
+             "motion": {"type": "vibration", "direction": [0, 0, 1], "amplitude": 2e-4,
                         "frequency": 20}},
             {"type": "plane", "point": [0, 0, 0], "normal": [0, 0, 1], "material": "steel",
              "velocity": [0.1, 0, 0]}],
@@ -38,12 +38,12 @@ def machine_case() -> dict:
         "particles": [{"type": "explicit", "material": "glass", "radius": 1.5e-3,
                        "position": [[0, 0, 0.0135], [0.003, 0, 0.015], [0, 0.003, 0.017],
                                     [-0.003, 0, 0.017]], "velocity": [0, 0, -1.0]}],
-        "factories": [{"region": {"region": "cylinder", "base": [0, 0, 0.05],
+        "factories": [{"region": {"type": "cylinder", "base": [0, 0, 0.05],
                                   "axis": [0, 0, 1], "radius": 0.012, "height": 0.015},
                        "material": "glass",
-                       "radius": {"distribution": "uniform", "low": 1.4e-3, "high": 1.6e-3},
+                       "radius": {"type": "uniform", "low": 1.4e-3, "high": 1.6e-3},
                        "rate": 8000, "interval": 0.0005, "velocity": [0, 0, -1.5]}],
-        "outlets": [{"region": {"region": "box", "lower": [-0.03, -0.03, 0.0],
+        "outlets": [{"region": {"type": "box", "lower": [-0.03, -0.03, 0.0],
                                 "upper": [0.03, 0.03, 0.012]}, "interval": 2e-4}],
         "run": {"steps": 600},
     }
@@ -83,30 +83,30 @@ def test_machine_case_round_trips(tmp_path):
     assert written["factories"][0]["rate"] == 8000
 
 
-PLATE = {"part": "plate", "origin": [0, 0, 0.03], "u": [0.02, 0, 0], "v": [0, 0.02, 0]}
+PLATE = {"type": "plate", "origin": [0, 0, 0.03], "u": [0.02, 0, 0], "v": [0, 0.02, 0]}
 # (name, edit of machine_case) for each new key
 NEW_KEYS = [
     *[(f"part {name}", {"walls": [{"type": "mesh", "material": "steel", "mesh": part}]})
       for name, part in [
           ("plate", dict(PLATE, divisions=[2, 3])),
-          ("rectangle", {"part": "rectangle", "center": [0, 0, 0.03], "normal": [0, 1, 1],
+          ("rectangle", {"type": "rectangle", "center": [0, 0, 0.03], "normal": [0, 1, 1],
                          "size": [0.02, 0.01], "up": [0, 0, 1]}),
-          ("box", {"part": "box", "lower": [-0.01, -0.01, 0.01], "upper": [0.01, 0.01, 0.03],
+          ("box", {"type": "box", "lower": [-0.01, -0.01, 0.01], "upper": [0.01, 0.01, 0.03],
                    "open_top": True, "divisions": 2}),
-          ("disc", {"part": "disc", "center": [0, 0, 0.02], "normal": [0, 0, 1],
+          ("disc", {"type": "disc", "center": [0, 0, 0.02], "normal": [0, 0, 1],
                     "radius": 0.02, "inner_radius": 0.005, "segments": 12}),
-          ("cone", {"part": "cone", "base": [0, 0, 0.02], "axis": [0, 0, 1],
+          ("cone", {"type": "cone", "base": [0, 0, 0.02], "axis": [0, 0, 1],
                     "radius_base": 0.005, "radius_top": 0.02, "height": 0.02,
                     "segments": 12}),
-          ("cylinder", {"part": "cylinder", "base": [0, 0, 0.01], "axis": [0, 0, 1],
+          ("cylinder", {"type": "cylinder", "base": [0, 0, 0.01], "axis": [0, 0, 1],
                         "radius": 0.02, "length": 0.04, "caps": True, "segments": 12}),
-          ("drum", {"part": "drum", "center": [0, 0, 0.04], "axis": [1, 0, 0], "radius": 0.02,
+          ("drum", {"type": "drum", "center": [0, 0, 0.04], "axis": [1, 0, 0], "radius": 0.02,
                     "length": 0.04, "segments": 16, "divisions": 3}),
-          ("hopper", {"part": "hopper", "orifice_diameter": 0.01, "top_diameter": 0.04,
+          ("hopper", {"type": "hopper", "orifice_diameter": 0.01, "top_diameter": 0.04,
                       "cone_height": 0.02, "cylinder_height": 0.02, "center": [0, 0, 0.02],
                       "segments": 16}),
           ("flat_bottom_hopper", HOPPER),
-          ("chute", {"part": "chute", "origin": [-0.02, 0, 0.05], "length": 0.03,
+          ("chute", {"type": "chute", "origin": [-0.02, 0, 0.05], "length": 0.03,
                      "width": 0.01, "angle": 30, "side_height": 0.005,
                      "direction": [1, 1, 0], "divisions": [3, 1]})]],
     ("mesh wall options", {"walls": [{"type": "mesh", "material": "steel", "mesh": PLATE,
@@ -115,26 +115,26 @@ NEW_KEYS = [
                                       "label": "plate"}]}),
     ("translation", {"walls": [{"type": "plane", "point": [0, 0, 0], "normal": [0, 0, 1],
                                 "material": "steel", "motion": {
-                                    "motion": "translation", "velocity": [0, 0, 0.01],
+                                    "type": "translation", "velocity": [0, 0, 0.01],
                                     "start": 0.01, "stop": 0.05}}]}),
     ("rotation by rpm", {"walls": [{"type": "cylinder", "base": [0, 0, 0], "axis": [0, 0, 1],
                                     "radius": 0.02, "length": 0.06, "material": "steel",
-                                    "motion": {"motion": "rotation", "axis": [1, 1, 1],
+                                    "motion": {"type": "rotation", "axis": [1, 1, 1],
                                                "rpm": 30, "point": [0.001, 0, 0]}}]}),
     ("table", {"walls": [{"type": "mesh", "material": "steel", "mesh": PLATE, "motion": {
-        "motion": "table", "times": [0, 0.1, 0.3], "positions": [[0, 0, 0], [0, 0, 0.001],
+        "type": "table", "times": [0, 0.1, 0.3], "positions": [[0, 0, 0], [0, 0, 0.001],
                                                                    [0.001, 0, 0]],
         "rotations": [[0, 0, 0], [0, 0, 0.1], [0, 0.1, 0.1]], "point": [0.01, 0.01, 0.03],
         "start": 0.02}}]}),
     ("composed motion", {"walls": [{"type": "mesh", "material": "steel", "mesh": PLATE,
                                     "motion": [
-                                        {"motion": "rotation", "axis": [0, 0, 1],
+                                        {"type": "rotation", "axis": [0, 0, 1],
                                          "angular_velocity": 2.0, "point": [0.01, 0.01, 0]},
-                                        {"motion": "vibration", "direction": [1, 0, 1],
+                                        {"type": "vibration", "direction": [1, 0, 1],
                                          "amplitude": 1e-4, "frequency": 30, "phase": 0.5}]}]}),
     ("moving box", {"walls": [{"type": "box", "lower": [-0.03, -0.03, 0], "upper": [
         0.03, 0.03, 0.08], "material": "steel", "open_top": True, "motion": {
-            "motion": "vibration", "direction": [0, 0, 1], "amplitude": 1e-4,
+            "type": "vibration", "direction": [0, 0, 1], "amplitude": 1e-4,
             "frequency": 15}}]}),
     ("belt and roller", {"walls": [
         {"type": "box", "lower": [-0.03, -0.03, 0], "upper": [0.03, 0.03, 0.08],
@@ -143,11 +143,11 @@ NEW_KEYS = [
          "length": 0.02, "material": "steel", "inner": False,
          "angular_velocity": [0, 3.0, 0]}]}),
     ("factory by mass", {"factories": [{
-        "region": {"region": "box", "lower": [-0.01, -0.01, 0.05], "upper": [0.01, 0.01, 0.07]},
+        "region": {"type": "box", "lower": [-0.01, -0.01, 0.05], "upper": [0.01, 0.01, 0.07]},
         "material": "glass", "radius": 1.5e-3, "mass_rate": 0.05, "total_mass": 0.01,
         "start": 0.01, "stop": 0.2, "on_shortfall": "warn", "seed": 3, "max_attempts": 50}]}),
     ("outlet deleting outside", {"outlets": [{
-        "region": {"region": "cylinder", "base": [0, 0, 0], "axis": [0, 0, 1], "radius": 0.029,
+        "region": {"type": "cylinder", "base": [0, 0, 0], "axis": [0, 0, 1], "radius": 0.029,
                    "height": 0.08}, "delete": "outside", "interval": 0.01, "start": 0.05}]}),
 ]
 
@@ -196,21 +196,21 @@ def test_python_built_machines_write_a_case_that_rebuilds_them(tmp_path):
                                                        (0.02, 0.02)), steel, label="gate"))
     gate.motion = gr.Translation((1.0, 0, 0), start=0.1, stop=0.12).then(
         gr.Vibration((0, 0, 1), 1e-4, 50.0))
-    hopper.motion = {"motion": "rotation", "axis": (0, 0, 1), "rpm": 10}  # a make_motion spec
+    hopper.motion = {"type": "rotation", "axis": (0, 0, 1), "rpm": 10}  # a make_motion spec
     sim.add_factory(gr.Factory(gr.CylinderRegion((0, 0, 0.05), (0, 0, 1), 0.012, 0.015), glass,
                                gr.Uniform(1.4e-3, 1.6e-3), rate=1000))
-    sim.add_outlet(gr.Outlet({"region": "box", "lower": (-0.03, -0.03, 0),
+    sim.add_outlet(gr.Outlet({"type": "box", "lower": (-0.03, -0.03, 0),
                               "upper": (0.03, 0.03, 0.01)}, interval=2e-3))
     case = sim.to_case(tmp_path / "case.yaml")
     assert case["walls"][1]["motion"] == [
-        {"motion": "translation", "velocity": [1.0, 0.0, 0.0], "start": 0.1, "stop": 0.12},
-        {"motion": "vibration", "direction": [0.0, 0.0, 1.0], "amplitude": 0.0001,
+        {"type": "translation", "velocity": [1.0, 0.0, 0.0], "start": 0.1, "stop": 0.12},
+        {"type": "vibration", "direction": [0.0, 0.0, 1.0], "amplitude": 0.0001,
          "frequency": 50.0}]
-    assert case["walls"][0]["motion"] == {"motion": "rotation", "axis": [0.0, 0.0, 1.0],
+    assert case["walls"][0]["motion"] == {"type": "rotation", "axis": [0.0, 0.0, 1.0],
                                           "rpm": 10}
     assert case["factories"][0]["material"] == "glass"
-    assert case["factories"][0]["region"]["region"] == "cylinder"
-    assert case["outlets"][0] == {"region": {"region": "box", "lower": [-0.03, -0.03, 0.0],
+    assert case["factories"][0]["region"]["type"] == "cylinder"
+    assert case["outlets"][0] == {"region": {"type": "box", "lower": [-0.03, -0.03, 0.0],
                                              "upper": [0.03, 0.03, 0.01]}, "interval": 0.002}
     again = gr.Simulation.from_case(tmp_path / "case.yaml")
     assert again.to_case() == case
@@ -240,7 +240,7 @@ def _set(case, path, value):
 
 
 BAD_INPUTS = [
-    ("unknown part lists the known ones", "walls.0.mesh.part", "hoper", "walls[0].mesh.part",
+    ("unknown part lists the known ones", "walls.0.mesh.type", "hoper", "walls[0].mesh.type",
      ["one of plate, rectangle, box, disc, cone, cylinder, drum, hopper, flat_bottom_hopper, "
       "chute", "did you mean 'hopper'"]),
     ("missing mesh file", "walls.0.mesh", {"file": "parts/missing.stl"}, "walls[0].mesh.file",
@@ -251,16 +251,16 @@ BAD_INPUTS = [
      "factories[0].region", ["must lie inside the domain", "[-0.03, -0.03, 0.0]–[0.03, 0.03, "
                              "0.08]"]),
     ("factory box region outside the domain", "factories.0.region",
-     {"region": "box", "lower": [0, 0, 0.05], "upper": [0.01, 0.01, 0.09]},
+     {"type": "box", "lower": [0, 0, 0.05], "upper": [0.01, 0.01, 0.09]},
      "factories[0].region.upper", ["[0.01, 0.01, 0.09]", "inside the domain"]),
-    ("misspelt motion", "walls.0.motion.motion", "vibraton", "walls[0].motion.motion",
+    ("misspelt motion", "walls.0.motion.type", "vibraton", "walls[0].motion.type",
      ["one of translation, rotation, vibration, table", "did you mean 'vibration'"]),
     ("motion neither mapping nor list", "walls.0.motion", "shake", "walls[0].motion",
-     ["a motion {motion: translation|rotation|vibration|table, ...}"]),
+     ["a motion {type: translation|rotation|vibration|table, ...}"]),
     ("stop before start in a composed motion", "walls.0.motion",
-     [{"motion": "translation", "velocity": [0, 0, 1], "start": 1, "stop": 0.5}],
+     [{"type": "translation", "velocity": [0, 0, 1], "start": 1, "stop": 0.5}],
      "walls[0].motion[0].stop", ["a time after start = 1.0 s"]),
-    ("rotation without a rate", "walls.1.motion", {"motion": "rotation", "axis": [0, 0, 1]},
+    ("rotation without a rate", "walls.1.motion", {"type": "rotation", "axis": [0, 0, 1]},
      "walls[1].motion.angular_velocity", ["exactly one of angular_velocity (rad/s) or rpm"]),
     ("surface velocity with a motion", "walls.0.velocity", [1, 0, 0], "walls[0].velocity",
      ["not allowed with a motion"]),
@@ -271,14 +271,14 @@ BAD_INPUTS = [
     ("too few segments", "walls.0.mesh.segments", 2, "walls[0].mesh.segments",
      ["greater than or equal to 3"]),
     ("mesh of neither kind", "walls.0.mesh", {"origin": [0, 0, 0]}, "walls[0].mesh",
-     ["a mesh file {file: path, scale: 1} or a part {part: plate|"]),
+     ["a mesh file {file: path, scale: 1} or a part {type: plate|"]),
     ("factory with rate and mass rate", "factories.0.mass_rate", 0.1, "factories[0].rate",
      ["exactly one of rate (particles/s) or mass_rate (kg/s)"]),
     ("factory material misspelt", "factories.0.material", "glas", "factories[0].material",
      ["did you mean 'glass'"]),
     ("factory particles larger than the region", "factories.0.radius", 0.01,
      "factories[0].radius", ["must fit in the region"]),
-    ("unknown region", "outlets.0.region.region", "sphere", "outlets[0].region.region",
+    ("unknown region", "outlets.0.region.type", "sphere", "outlets[0].region.type",
      ["one of box, cylinder"]),
     ("outlet delete misspelt", "outlets.0.delete", "insde", "outlets[0].delete",
      ["'inside' or 'outside'", "did you mean 'inside'"]),
@@ -318,13 +318,13 @@ def test_schema_keys_are_the_machine_api_arguments():
     assert list(gc.MeshSpec.model_fields) == ["type", *args(gr.MeshWall.__init__),
                                               "velocity", "angular_velocity"]
     assert list(gc.MeshFileSpec.model_fields) == ["file", "scale"]  # read_mesh(path, scale)
-    assert [gc._tag_of(m, "part") for m in gc.PART_MODELS] == list(PARTS)
+    assert [gc._tag_of(m, "type") for m in gc.PART_MODELS] == list(PARTS)
     for model in gc.PART_MODELS:
-        assert list(model.model_fields)[1:] == args(PARTS[gc._tag_of(model, "part")])
-    assert [gc._tag_of(m, "motion") for m in gc.MOTION_MODELS] == [
+        assert list(model.model_fields)[1:] == args(PARTS[gc._tag_of(model, "type")])
+    assert [gc._tag_of(m, "type") for m in gc.MOTION_MODELS] == [
         n for n in MOTIONS if n != "composed"]
     for model in gc.MOTION_MODELS:
-        assert list(model.model_fields)[1:] == args(MOTIONS[gc._tag_of(model, "motion")].__init__)
+        assert list(model.model_fields)[1:] == args(MOTIONS[gc._tag_of(model, "type")].__init__)
     for model, cls in zip(gc.REGION_MODELS, (BoxRegion, CylinderRegion), strict=True):
         assert list(model.model_fields)[1:] == args(cls.__init__)
     assert list(gc.schema().factory.model_fields) == args(gr.Factory.__init__)

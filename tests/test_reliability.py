@@ -186,8 +186,8 @@ def api(function):
 RIGID = gr.Material("rigid", 7850, math.inf, 0.3)
 STEEL = gr.Material("steel", 7850, 2e11, 0.3)
 FAST_FLOOR = {"type": "plane", "point": [0, 0, 0.001], "normal": [0, 0, 1], "material": "steel",
-              "motion": {"motion": "translation", "velocity": [0, 0, 100.0]}}
-FACTORY_ACROSS_PLATE = {"region": {"region": "box", "lower": [0.01, 0.01, 0.02],
+              "motion": {"type": "translation", "velocity": [0, 0, 100.0]}}
+FACTORY_ACROSS_PLATE = {"region": {"type": "box", "lower": [0.01, 0.01, 0.02],
                                    "upper": [0.04, 0.04, 0.04]},
                         "material": "soybean", "radius": 2e-3, "rate": 100}
 OVERLAPPING = {"type": "explicit", "position": [[0.02, 0.02, 0.02], [0.0235, 0.02, 0.02]],

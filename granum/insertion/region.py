@@ -156,12 +156,15 @@ class CylinderRegion(Region):
 
 
 def make_region(spec) -> Region:
-    """A region from an instance or a mapping ``{"region": "box"|"cylinder", ...}``."""
+    """A region from an instance or a mapping ``{"type": "box"|"cylinder", ...}`` (also spelt
+    ``{"region": ...}``)."""
     if isinstance(spec, Region):
         return spec
     if isinstance(spec, dict):
         params = dict(spec)
-        name = params.pop("region", params.pop("type", None))
+        from ..errors import pop_kind
+
+        name = pop_kind(params, "region", "region")
         if name == "box":
             return BoxRegion(**params)
         if name == "cylinder":

@@ -352,15 +352,17 @@ MOTIONS = {cls.name: cls for cls in (Translation, Rotation, Vibration, Table, Co
 
 
 def make_motion(spec) -> Motion | None:
-    """A motion from an instance, None, or a mapping ``{"motion": name, ...}`` (case files);
-    a list of those composes them."""
+    """A motion from an instance, None, or a mapping ``{"type": name, ...}`` (case files; also
+    spelt ``{"motion": name, ...}``); a list of those composes them."""
     if spec is None or isinstance(spec, Motion):
         return spec
     if isinstance(spec, (list, tuple)):
         return Composed([make_motion(s) for s in spec])
     if isinstance(spec, dict):
         params = dict(spec)
-        name = params.pop("motion", None)
+        from ..errors import pop_kind
+
+        name = pop_kind(params, "motion", "motion")
         if name not in MOTIONS or name == "composed":
             from ..errors import UnknownNameError
 

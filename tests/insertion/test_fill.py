@@ -50,10 +50,10 @@ def test_lattice_fill_with_jitter_never_overlaps_and_fills_from_the_bottom():
 
 
 @pytest.mark.parametrize("spec, key", [
-    ({"distribution": "uniform", "low": 2e-3, "high": 1e-3}, "radius.high"),
-    ({"distribution": "normal", "mean": 1e-3, "std": 5e-4}, "radius.std"),
-    ({"distribution": "discrete", "values": [1e-3], "weights": [1, 2]}, "radius.weights"),
-    ({"distribution": "constant", "value": -1.0}, "radius.value"),
+    ({"type": "uniform", "low": 2e-3, "high": 1e-3}, "radius.high"),
+    ({"type": "normal", "mean": 1e-3, "std": 5e-4}, "radius.std"),
+    ({"type": "discrete", "values": [1e-3], "weights": [1, 2]}, "radius.weights"),
+    ({"type": "constant", "value": -1.0}, "radius.value"),
 ])
 def test_bad_distributions_name_the_parameter(spec, key):
     with pytest.raises(gr.ConfigurationError) as error:
@@ -63,7 +63,7 @@ def test_bad_distributions_name_the_parameter(spec, key):
 
 def test_unknown_distribution_lists_the_known_ones():
     with pytest.raises(gr.UnknownNameError, match="lognormal"):
-        gr.distributions.make_distribution({"distribution": "weibull"})
+        gr.distributions.make_distribution({"type": "weibull"})
 
 
 def test_lattice_spacing_smaller_than_a_diameter_is_refused():

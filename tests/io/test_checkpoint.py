@@ -162,7 +162,7 @@ def test_cli_resume_errors_are_plain(tmp_path):
 
 
 # -- machines: every wall kind, motion, factory and outlet resumes to the last bit ---------------
-PLATE = {"part": "plate", "origin": [-0.02, -0.02, 0.01], "u": [0.04, 0, 0], "v": [0, 0.04, 0],
+PLATE = {"type": "plate", "origin": [-0.02, -0.02, 0.01], "u": [0.04, 0, 0], "v": [0, 0.04, 0],
          "divisions": [4, 4]}
 
 
@@ -200,40 +200,40 @@ def _machine(walls):
     return case
 
 
-HOPPER = {"part": "flat_bottom_hopper", "diameter": 0.04, "height": 0.05,
+HOPPER = {"type": "flat_bottom_hopper", "diameter": 0.04, "height": 0.05,
           "orifice_diameter": 0.016, "center": [0, 0, 0.02], "segments": 24}
 MACHINES = {
     "plane-translation+cylinder-rotation": _bed([
         {"type": "plane", "point": [0, 0, 0.01], "normal": [0, 0, 1], "material": "steel",
-         "motion": {"motion": "translation", "velocity": [0.01, 0.0, 0.002]}},
+         "motion": {"type": "translation", "velocity": [0.01, 0.0, 0.002]}},
         {"type": "cylinder", "base": [0, 0, 0], "axis": [0, 0, 1], "radius": 0.0129,
          "length": 0.06, "material": "steel",
-         "motion": {"motion": "rotation", "axis": [0, 0, 1], "rpm": 60,
+         "motion": {"type": "rotation", "axis": [0, 0, 1], "rpm": 60,
                     "point": [0.0005, 0, 0]}}], velocity=(0.6, 0.6, -2.0)),
     "static-mesh+plane-vibration": _bed([
         {"type": "mesh", "mesh": PLATE, "material": "steel"},
         {"type": "plane", "point": [0, 0.0077, 0], "normal": [0, -1, 0], "material": "steel",
-         "motion": {"motion": "vibration", "direction": [0, 1, 0], "amplitude": 1e-4,
+         "motion": {"type": "vibration", "direction": [0, 1, 0], "amplitude": 1e-4,
                     "frequency": 40}}], velocity=(0.6, 0.6, -2.0)),
     "mesh-vibration": _bed([{"type": "mesh", "mesh": PLATE, "material": "steel",
-                             "motion": {"motion": "vibration", "direction": [0, 0.3, 1],
+                             "motion": {"type": "vibration", "direction": [0, 0.3, 1],
                                         "amplitude": 1e-4, "frequency": 50, "phase": 0.3}}]),
     "mesh-rotation (drum)": _bed([{"type": "mesh", "material": "steel", "mesh": {
         "part": "drum", "center": [0, 0, 0.0345], "axis": [1, 0, 0], "radius": 0.0245,
         "length": 0.04, "segments": 32, "divisions": 3},
-        "motion": {"motion": "rotation", "axis": [1, 0, 0], "rpm": 40,
+        "motion": {"type": "rotation", "axis": [1, 0, 0], "rpm": 40,
                    "point": [0, 0, 0.0345]}}], half_width=0.005, bottom=0.0115),
     "mesh-vibration, 2 threads": {**_bed([
         {"type": "mesh", "mesh": PLATE, "material": "steel",
-         "motion": {"motion": "vibration", "direction": [0, 0, 1], "amplitude": 1e-4,
+         "motion": {"type": "vibration", "direction": [0, 0, 1], "amplitude": 1e-4,
                     "frequency": 50}}]), "threads": 2},  # per-thread buffers and chunks
     "mesh-table": _bed([{"type": "mesh", "mesh": PLATE, "material": "steel", "motion": {
-        "motion": "table", "times": [0, 0.002, 0.005],
+        "type": "table", "times": [0, 0.002, 0.005],
         "positions": [[0, 0, 0], [0, 0, 4e-5], [4e-5, 0, 0]],
         "rotations": [[0, 0, 0], [0, 0.004, 0], [0.004, 0.004, 0]], "point": [0, 0, 0.01]}}]),
     "factory+outlet+rotating-hopper": _machine([
         {"type": "mesh", "mesh": HOPPER, "material": "steel",
-         "motion": {"motion": "rotation", "axis": [0, 0, 1], "rpm": 30}},
+         "motion": {"type": "rotation", "axis": [0, 0, 1], "rpm": 30}},
         {"type": "plane", "point": [0, 0, 0], "normal": [0, 0, 1], "material": "steel"}]),
 }
 

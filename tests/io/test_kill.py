@@ -92,8 +92,8 @@ def machine_fault_case(steps: int) -> dict:
 
     case = machine_case()
     case["walls"][0]["motion"] = [
-        {"motion": "rotation", "axis": [0, 0, 1], "rpm": 30},
-        {"motion": "vibration", "direction": [0, 0, 1], "amplitude": 2e-4, "frequency": 20}]
+        {"type": "rotation", "axis": [0, 0, 1], "rpm": 30},
+        {"type": "vibration", "direction": [0, 0, 1], "amplitude": 2e-4, "frequency": 20}]
     case["factories"][0]["rate"] = 12000
     case["run"] = {"steps": steps}
     case["outputs"] = [{"type": "particles_vtk", "every_steps": 200},

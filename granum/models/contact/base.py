@@ -38,7 +38,7 @@ import inspect
 from dataclasses import dataclass
 from typing import ClassVar
 
-from ...errors import ConfigurationError, UnknownNameError
+from ...errors import ConfigurationError, UnknownNameError, pop_kind
 from ...materials import PairInput
 
 KINDS = ("normal", "tangential", "rolling", "cohesion")
@@ -109,8 +109,8 @@ class LawPart:
         return values
 
     def to_dict(self) -> dict:
-        """The law as a case-file mapping: ``{"law": name, **parameters}``."""
-        out = {"law": self.name}
+        """The law as a case-file mapping: ``{"type": name, **parameters}``."""
+        out = {"type": self.name}
         for f in dataclasses.fields(self):
             out[f.name] = getattr(self, f.name)
         return out
@@ -136,7 +136,8 @@ def law_class(kind: str, name: str) -> type:
 
 
 def make_law(kind: str, spec) -> LawPart | None:
-    """A law part from an instance, a registry name or a mapping ``{"law": name, ...}``."""
+    """A law part from an instance, a registry name or a mapping ``{"type": name, ...}`` (also
+    spelt ``{"law": name, ...}``)."""
     if spec is None or isinstance(spec, LawPart):
         if spec is not None and spec.kind != kind:
             raise ConfigurationError(f"contact.{kind}", spec.name,
@@ -146,9 +147,9 @@ def make_law(kind: str, spec) -> LawPart | None:
         return law_class(kind, spec)()
     if isinstance(spec, dict):
         params = dict(spec)
-        name = params.pop("law", None)
+        name = pop_kind(params, "law", f"contact.{kind}")
         if name is None:
-            raise ConfigurationError(f"contact.{kind}.law", None,
+            raise ConfigurationError(f"contact.{kind}.type", None,
                                      f"one of: {', '.join(known_laws(kind))}")
         return law_class(kind, name)(**params)
     raise ConfigurationError(f"contact.{kind}", spec, "a law instance, name or mapping")

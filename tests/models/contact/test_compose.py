@@ -35,10 +35,10 @@ def test_registry_lists_the_builtin_laws():
 
 
 def test_law_from_mapping_and_bad_parameters():
-    law = make_law("normal", {"law": "linear", "stiffness": 1e4})
+    law = make_law("normal", {"type": "linear", "stiffness": 1e4})
     assert law.stiffness == 1e4
     with pytest.raises(gr.ConfigurationError, match="exactly one"):
-        make_law("normal", {"law": "linear"})
+        make_law("normal", {"type": "linear"})
     with pytest.raises(gr.ConfigurationError, match="contact.normal"):
         gr.ContactModel(normal=gr.Mindlin())
 

@@ -101,11 +101,11 @@ def test_unknown_convention_names_the_key_and_the_choices():
 
 def test_case_file_selects_the_convention_and_rejects_others():
     case = copy.deepcopy(base_case())
-    case["contact"] = {"normal": "hertz", "tangential": {"law": "mindlin",
+    case["contact"] = {"normal": "hertz", "tangential": {"type": "mindlin",
                                                          "convention": "liggghts"}}
     sim = gc.build_simulation(case)
     assert sim.contact.tangential == gr.Mindlin(convention="liggghts")
-    assert sim.contact.to_dict()["tangential"] == {"law": "mindlin", "convention": "liggghts"}
+    assert sim.contact.to_dict()["tangential"] == {"type": "mindlin", "convention": "liggghts"}
     case["contact"]["tangential"]["convention"] = "edem"
     with pytest.raises(gc.CaseError) as caught:
         gc.validate_case(case)
