@@ -81,7 +81,8 @@ from .errors import GranumError
 
 __all__ = [
     "CaseError", "Issue", "OldSpellingWarning", "load_case", "validate_case",
-    "build_simulation", "simulation_to_case", "write_case", "normalize_case", "case_hash", "reference_markdown", "schema",
+    "build_simulation", "simulation_to_case", "write_case", "normalize_case", "case_hash",
+    "reference_markdown", "schema",
 ]
 
 
@@ -1140,7 +1141,8 @@ def _one_spelling(data: dict, origin) -> dict:
         raise CaseError(issues, origin)
     where = f"case file {origin}" if origin else "case"
     warnings.warn(f"{where} uses {len(notes)} old spelling{'s' if len(notes) != 1 else ''} "
-                  "(still read):\n  - " + "\n  - ".join(notes), OldSpellingWarning, stacklevel=3)
+                  "(still read):\n  - " + "\n  - ".join(notes), OldSpellingWarning,
+                  stacklevel=1)  # one place: Python's filter then shows a case's notes once
     return out
 
 
@@ -1465,6 +1467,14 @@ def _cross_check(spec, issues: list[Issue], folder: Path) -> None:
                 issues.append(Issue(f"{path}.radius", f"largest radius {high:.4g} m is not "
                                                       "allowed: a sphere must fit in the fill "
                                                       f"region (smallest side {size:.4g} m)"))
+            if entry.type == "lattice" and entry.seed is not None and entry.jitter == 0.0 \
+                    and not isinstance(entry.radius, BaseModel):
+                # a value with no effect is refused, not ignored (issue #16 item 2)
+                issues.append(Issue(f"{path}.seed", f"{entry.seed!r} is not allowed: null while "
+                                                    "jitter is 0 and the radius one number "
+                                                    "(nothing of this fill is random): give "
+                                                    "jitter > 0 or a size distribution, or "
+                                                    "leave seed out"))
             if entry.type == "lattice" and 2.0 * high > entry.spacing:
                 issues.append(Issue(f"{path}.spacing", f"{entry.spacing!r} is not allowed: at "
                                                        "least the largest diameter "
@@ -1533,6 +1543,12 @@ def _cross_check(spec, issues: list[Issue], folder: Path) -> None:
                                       f"({name}, radius {smallest[name]:.4g} m); leave dt out "
                                       f"for {spec.time_step_fraction} × Rayleigh, or set "
                                       "allow_large_time_step: true"))
+    if spec.dt is not None and "time_step_fraction" in spec.model_fields_set:
+        # it scales the Rayleigh step only when dt is derived: with dt given it does nothing
+        issues.append(Issue("time_step_fraction", f"{spec.time_step_fraction!r} is not allowed "
+                                                  "with dt given: it sets dt as a fraction of "
+                                                  "the Rayleigh time step when dt is null; "
+                                                  "leave one of them out"))
     if spec.dt is None and not spec.particles and not spec.factories and spec.run is not None:
         issues.append(Issue("dt", "required key is missing: a case without particles or "
                                   "factories has no Rayleigh time step to derive dt from"))

@@ -335,7 +335,11 @@ class Simulation:
                      count: int | None = None, seed: int | None = None,
                      velocity=None) -> np.ndarray:
         """Spheres on a cubic lattice in [lower, upper] (see :func:`granum.insertion.lattice_fill`).
-        Returns ids."""
+        Returns ids. A ``seed`` is refused where nothing is random (no jitter, one radius)."""
+        if seed is not None and not jitter and isinstance(radius, (int, float)) \
+                and not is_boolean(radius):
+            raise ConfigurationError("lattice.seed", seed, "None while jitter is 0 and the "
+                                     "radius one number (nothing of this fill is random)")
         positions, radii = lattice_fill(lower, upper, spacing, radius, self._next_seed(seed),
                                         jitter, count)
         return self.add_particles(positions, radii, material, velocity=velocity)

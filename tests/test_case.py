@@ -151,6 +151,13 @@ BAD_INPUTS = [
      "default_interaction.rolling_friction", "name a rolling law"),
     ("friction without a tangential law", _set("contact", {"tangential": None}),
      "interactions[0].friction", "name a tangential law"),
+    ("time step fraction beside a time step", lambda c: c.update(dt=1e-6,
+                                                                time_step_fraction=0.1),
+     "time_step_fraction", "with dt given"),
+    ("lattice seed with nothing random", _append("particles", {
+        "type": "lattice", "lower": [0.005, 0.005, 0.005], "upper": [0.045, 0.045, 0.045],
+        "spacing": 0.008, "radius": 3e-3, "material": "soybean", "seed": 4}),
+     "particles[1].seed", "nothing of this fill is random"),
     ("restitution beside laws that do not damp with it",
      _set("contact", {"normal": "thornton_ning", "tangential": None}),
      "interactions[0].restitution", "thornton_ning"),

@@ -106,3 +106,12 @@ def test_a_law_parameter_another_one_leaves_unread_is_refused(law, options, key)
     first = dict(list(options.items())[:1])
     fixes = {gr.EPSDRolling: {"damping_ratio": 0.3}, gr.LiquidBridge: {"viscosity": 1e-3}}
     law(**{**options, **fixes.get(law, {})}) if law in fixes else law(**first)
+
+
+def test_a_lattice_seed_with_nothing_random_is_refused():
+    sim = gr.Simulation(domain=gr.Box((0, 0, 0), (0.05, 0.05, 0.05)))
+    bean = sim.add_material(MATERIAL)
+    with pytest.raises(ConfigurationError, match="lattice.seed"):
+        sim.fill_lattice((0.005,) * 3, (0.045,) * 3, 0.008, 3e-3, bean, seed=4)
+    assert len(sim.fill_lattice((0.005,) * 3, (0.045,) * 3, 0.008, 3e-3, bean, jitter=0.2,
+                                seed=4)) > 0
