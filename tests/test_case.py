@@ -459,3 +459,22 @@ def test_cases_written_back_use_type_only():
     for old in ("law:", "distribution:", "part:", "region: {region", "motion: {motion",
                 "- motion:"):
         assert old not in text, old
+
+
+def test_the_python_mappings_take_type_and_still_the_older_keys():
+    from granum.distributions import make_distribution
+    from granum.insertion import make_region
+    from granum.models.contact.base import make_law
+    from granum.walls.motion import make_motion
+
+    assert make_law("normal", {"type": "hertz"}) == make_law("normal", {"law": "hertz"})
+    assert make_distribution({"type": "constant", "value": 1e-3}) == make_distribution(
+        {"distribution": "constant", "value": 1e-3})
+    assert type(make_motion({"type": "translation", "velocity": [1, 0, 0]})) is type(
+        make_motion({"motion": "translation", "velocity": [1, 0, 0]}))
+    box = {"lower": [0, 0, 0], "upper": [1, 1, 1]}
+    assert make_region({"type": "box", **box}).bounds()[1].tolist() == make_region(
+        {"region": "box", **box}).bounds()[1].tolist()
+    with pytest.raises(gr.ConfigurationError) as error:
+        make_law("normal", {"type": "hertz", "law": "linear"})
+    assert error.value.key == "contact.normal.law" and "once, as type" in str(error.value)

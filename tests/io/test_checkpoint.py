@@ -219,7 +219,7 @@ MACHINES = {
                              "motion": {"type": "vibration", "direction": [0, 0.3, 1],
                                         "amplitude": 1e-4, "frequency": 50, "phase": 0.3}}]),
     "mesh-rotation (drum)": _bed([{"type": "mesh", "material": "steel", "mesh": {
-        "part": "drum", "center": [0, 0, 0.0345], "axis": [1, 0, 0], "radius": 0.0245,
+        "type": "drum", "center": [0, 0, 0.0345], "axis": [1, 0, 0], "radius": 0.0245,
         "length": 0.04, "segments": 32, "divisions": 3},
         "motion": {"type": "rotation", "axis": [1, 0, 0], "rpm": 40,
                    "point": [0, 0, 0.0345]}}], half_width=0.005, bottom=0.0115),

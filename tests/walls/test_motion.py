@@ -87,12 +87,12 @@ def test_bad_motions_are_refused():
     with pytest.raises(ConfigurationError, match="table.times"):
         Table([0.0, 0.0], positions=[[0, 0, 0], [1, 0, 0]])
     with pytest.raises(UnknownNameError):
-        make_motion({"motion": "wobble"})
+        make_motion({"type": "wobble"})
 
 
 def test_case_file_mapping():
-    motion = make_motion([{"motion": "rotation", "axis": [0, 0, 1], "rpm": 60},
-                          {"motion": "translation", "velocity": [1, 0, 0]}])
+    motion = make_motion([{"type": "rotation", "axis": [0, 0, 1], "rpm": 60},
+                          {"type": "translation", "velocity": [1, 0, 0]}])
     assert isinstance(motion, Composed) and len(motion.motions) == 2
 
 
