@@ -10,7 +10,7 @@ top-level scalars         ``granum.Simulation(domain=, gravity=, dt=, integrator
                           skin=, seed=, threads=, ...)``
 ``domain``                ``granum.Box(lower, upper)``
 ``contact``               ``granum.ContactModel(normal=, tangential=, rolling=, cohesion=)``;
-                          each part a law name or ``{law: name, **parameters}``
+                          each part a law name or ``{type: name, **parameters}``
 ``materials[]``           ``sim.add_material(granum.Material(name, density, ...))``
 ``default_interaction``   ``sim.set_default_interaction(restitution, friction, ...)``
 ``interactions[]``        ``sim.set_interaction(first, second, restitution=, ..., contact=)``
@@ -80,8 +80,9 @@ from pydantic import (
 from .errors import GranumError
 
 __all__ = [
-    "CaseError", "Issue", "load_case", "validate_case", "build_simulation", "simulation_to_case",
-    "write_case", "normalize_case", "case_hash", "reference_markdown", "schema",
+    "CaseError", "Issue", "OldSpellingWarning", "load_case", "validate_case",
+    "build_simulation", "simulation_to_case", "write_case", "normalize_case", "case_hash",
+    "reference_markdown", "schema",
 ]
 
 
@@ -165,11 +166,28 @@ class DefaultInteractionSpec(_Spec):
     """The rule for material pairs not listed under interactions
     (``sim.set_default_interaction``)."""
 
-    restitution: float = _field("coefficient of normal restitution", 0.5, gt=0.0, le=1.0)
-    friction: float = _field("Coulomb sliding friction coefficient", 0.5, ge=0.0,
-                             allow_inf_nan=False)
-    rolling_friction: float = _field("rolling friction coefficient (used by rolling laws)",
-                                     0.0, ge=0.0, allow_inf_nan=False)
+    restitution: float | None = _field("coefficient of normal restitution (dimensionless); "
+                                       "null: 0.5", None, gt=0.0, le=1.0)
+    friction: float | None = _field("Coulomb sliding friction coefficient (dimensionless); "
+                                    "null: 0.5", None, ge=0.0, allow_inf_nan=False)
+    rolling_friction: float | None = _field("rolling friction coefficient (dimensionless; read "
+                                            "by rolling laws only); null: 0", None, ge=0.0,
+                                            allow_inf_nan=False)
+
+
+_INTERACTION_VALUES = ("restitution", "friction", "rolling_friction")
+
+
+def _default_interaction(spec):
+    """The default :class:`granum.Interaction` of a validated case, with the values it gives
+    (the rest as ``Simulation.set_default_interaction`` leaves them)."""
+    from .materials import Interaction
+
+    d = spec.default_interaction or DefaultInteractionSpec()
+    given = {k: getattr(d, k) for k in _INTERACTION_VALUES if getattr(d, k) is not None}
+    base = Interaction()
+    return Interaction(**{k: given.get(k, getattr(base, k)) for k in _INTERACTION_VALUES},
+                       given=frozenset(given))
 
 
 # -- wall motion, mesh sources, regions, outlets: models made from the API's signatures -------
@@ -183,16 +201,17 @@ Divisions = tuple[Whole, Whole]
 # (schema type, description) of an argument: by owner first, then by name alone
 _COMMON_ARGUMENTS: dict[str, tuple] = {
     "center": (Vector3, "centre (m)"),
-    "normal": (Vector3, "normal direction (any length > 0)"),
-    "axis": (Vector3, "axis direction (any length > 0)"),
+    "normal": (Vector3, "normal direction (dimensionless, any length > 0)"),
+    "axis": (Vector3, "axis direction (dimensionless, any length > 0)"),
     "base": (Vector3, "centre of the base circle, on the axis (m)"),
     "lower": (Vector3, "lower corner (m)"),
     "upper": (Vector3, "upper corner (m), each coordinate above lower's"),
     "radius": (Positive, "radius (m)"),
     "length": (Positive, "length along the axis (m)"),
     "height": (Positive, "height along the axis (m)"),
-    "segments": (Annotated[int, Field(ge=3)], "triangles around the circumference"),
-    "divisions": (Whole | None, "divisions along the axis; null: about square triangles"),
+    "segments": (Annotated[int, Field(ge=3)], "triangles around the circumference (count)"),
+    "divisions": (Whole | None, "divisions along the axis (count); null: about square "
+                                    "triangles"),
     "start": (Finite, "start time (s); before it the wall rests in its reference pose"),
     "stop": (Finite | None, "stop time (s), after start: the wall stays where it is; null: "
                             "never"),
@@ -202,15 +221,17 @@ _ARGUMENTS: dict[str, dict[str, tuple]] = {
     "plate": {"origin": (Vector3, "a corner (m)"),
               "u": (Vector3, "first edge from origin (m)"),
               "v": (Vector3, "second edge from origin (m), not parallel to u; normal u × v"),
-              "divisions": (Divisions, "triangle pairs along u and v")},
+              "divisions": (Divisions, "triangle pairs along u and v (count)")},
     "rectangle": {"size": (tuple[Positive, Positive], "side lengths (m)"),
-                  "divisions": (Divisions, "triangle pairs along each side"),
-                  "up": (Vector3 | None, "direction of the second side (null: any)")},
-    "box": {"divisions": (Whole, "divisions of each side of each face"),
+                  "divisions": (Divisions, "triangle pairs along each side (count)"),
+                  "up": (Vector3 | None, "direction of the second side (dimensionless; null: "
+                                         "any)")},
+    "box": {"divisions": (Whole, "divisions of each side of each face (count)"),
             "open_top": (bool, "leave out the top face (z = upper)")},
     "disc": {"inner_radius": (NonNegative, "radius of a central hole (m), below radius; 0: "
                                            "none"),
-             "rings": (Whole | None, "radial divisions; null: about square triangles")},
+             "rings": (Whole | None, "radial divisions (count); null: about square "
+                                     "triangles")},
     "cone": {"radius_base": (NonNegative, "radius at base (m)"),
              "radius_top": (NonNegative, "radius at base + height × axis (m); not both 0")},
     "cylinder": {"caps": (bool, "close both ends with discs")},
@@ -222,7 +243,7 @@ _ARGUMENTS: dict[str, dict[str, tuple]] = {
                "cylinder_height": (NonNegative, "height of a vertical section above the cone "
                                                 "(m); 0: none"),
                "center": (Vector3, "centre of the orifice (m)"),
-               "axis": (Vector3, "direction in which the hopper opens")},
+               "axis": (Vector3, "direction in which the hopper opens (dimensionless)")},
     "flat_bottom_hopper": {"diameter": (Positive, "inner diameter (m)"),
                            "height": (Positive, "height of the wall (m)"),
                            "orifice_diameter": (Positive, "diameter of the central orifice (m), "
@@ -234,13 +255,16 @@ _ARGUMENTS: dict[str, dict[str, tuple]] = {
               "angle": (Annotated[float, Field(ge=0.0, lt=90.0)],
                         "inclination below horizontal (degrees)"),
               "side_height": (NonNegative, "height of the vertical sides (m); 0: none"),
-              "direction": (Vector3, "horizontal direction of descent"),
-              "divisions": (Divisions, "triangle pairs along and across the floor")},
+              "direction": (Vector3, "horizontal direction of descent (dimensionless)"),
+              "divisions": (Divisions, "triangle pairs along and across the floor "
+                                         "(count)")},
     "translation": {"velocity": (Vector3, "velocity (m/s)")},
-    "rotation": {"axis": (Vector3, "direction of the rotation axis (right-hand rule)"),
+    "rotation": {"axis": (Vector3, "direction of the rotation axis (dimensionless; "
+                                           "right-hand rule)"),
                  "angular_velocity": (Finite | None, "angular velocity (rad/s); or give rpm"),
-                 "rpm": (Finite | None, "revolutions per minute, instead of angular_velocity")},
-    "vibration": {"direction": (Vector3, "direction of the stroke"),
+                 "rpm": (Finite | None, "revolutions per minute (rpm), instead of "
+                                         "angular_velocity")},
+    "vibration": {"direction": (Vector3, "direction of the stroke (dimensionless)"),
                   "amplitude": (Positive, "amplitude (m)"),
                   "frequency": (Positive, "frequency (Hz)"),
                   "phase": (Finite, "phase (rad); the wall starts from its reference position")},
@@ -248,7 +272,7 @@ _ARGUMENTS: dict[str, dict[str, tuple]] = {
                         "times from start (s), strictly increasing"),
               "positions": (list[Vector3] | None, "displacement at each time (m); null: none"),
               "rotations": (list[Vector3] | None, "orientation at each time as a rotation "
-                                                  "vector (axis × angle, rad); null: none"),
+                                                  "vector (rad; axis × angle); null: none"),
               "point": (Vector3, "centre of the rotations, in the reference frame (m)")},
     "box region": {"lower": (Vector3, "lower corner (m), inside the domain for a factory")},
     "cylinder region": {},
@@ -256,20 +280,21 @@ _ARGUMENTS: dict[str, dict[str, tuple]] = {
                                                         "inside the region, or outside it"),
                "interval": (Positive, "seconds between checks (s)"),
                "start": (Finite, "time of the first check (s)")},
-    "factory": {"rate": (Positive | None, "particles per second; or mass_rate"),
+    "factory": {"rate": (Positive | None, "particles per second (1/s); or mass_rate"),
                 "mass_rate": (Positive | None, "kilograms per second (kg/s); or rate"),
                 "velocity": (Vector3, "initial velocity of the particles (m/s)"),
                 "start": (Finite, "time of the first insertion (s)"),
                 "stop": (Finite | None, "time after which nothing is inserted (s); null: never"),
                 "interval": (Positive, "seconds between insertions (s)"),
-                "total": (Annotated[int, Field(ge=0)] | None, "stop after this many particles; "
-                                                             "null: no limit"),
+                "total": (Annotated[int, Field(ge=0)] | None, "stop after this many particles "
+                                                             "(count); null: no limit"),
                 "total_mass": (Positive | None, "stop after this mass (kg); null: no limit"),
                 "on_shortfall": (Literal["raise", "warn"], "when a batch does not fit: raise, "
                                                            "or warn and carry the rest over"),
-                "seed": (Annotated[int, Field(ge=0)] | None, "seed of this factory (≥ 0); null: "
+                "seed": (Annotated[int, Field(ge=0)] | None, "seed of this factory "
+                                                              "(dimensionless, ≥ 0); null: "
                                                               "derived from the case seed"),
-                "max_attempts": (Whole, "random placement tries per particle")},
+                "max_attempts": (Whole, "random placement tries per particle (count)")},
     "mesh wall": {"center": (Vector3 | None, "reference point (m): torque about it; null: the "
                                              "surface's area centroid"),
                   "torque_point": (Vector3 | None, "point moving with the wall about which the "
@@ -328,12 +353,12 @@ def _motion_models():
     from .walls.motion import MOTIONS
 
     return [_signature_model(f"Motion{_title(name)}", cls.__init__, name, _summary(cls),
-                             tag=("motion", name))
+                             tag=("type", name))
             for name, cls in MOTIONS.items() if name != "composed"]
 
 
 MOTION_MODELS = _motion_models()
-SingleMotion = Annotated[_union(MOTION_MODELS), Field(discriminator="motion")]
+SingleMotion = Annotated[_union(MOTION_MODELS), Field(discriminator="type")]
 
 
 def _motion_shape(value):
@@ -352,7 +377,7 @@ MotionType = Union[Annotated[Union[  # noqa: UP007 - Annotated members need the 
 
 _WALL_MOTION_FIELDS = {
     "motion": (MotionType, _field(
-        "prescribed motion (granum.walls.motion): {motion: translation|rotation|vibration|"
+        "prescribed motion (granum.walls.motion): {type: translation|rotation|vibration|"
         "table, ...}, or a list of them applied one after another (Composed); null: fixed",
         None)),
     "velocity": (Vector3, _field("surface velocity (m/s) of a wall without motion (a belt): "
@@ -372,7 +397,8 @@ class _PlaneSpec(_Spec):
 
     type: Literal["plane"]
     point: Vector3 = _field("a point on the plane (m)")
-    normal: Vector3 = _field("normal pointing to the particle side (any length > 0)")
+    normal: Vector3 = _field("normal pointing to the particle side (dimensionless, any "
+                              "length > 0)")
     material: str = _field("name of the wall's material")
     label: str | None = _field("a name for outputs: series.csv columns and summary.json keys "
                                "<label>_force_x, ...; letters, digits and _, unique among the "
@@ -385,7 +411,7 @@ class _CylinderSpec(_Spec):
 
     type: Literal["cylinder"]
     base: Vector3 = _field("centre of the base circle, on the axis (m)")
-    axis: Vector3 = _field("axis direction (any length > 0)")
+    axis: Vector3 = _field("axis direction (dimensionless, any length > 0)")
     radius: float = _field("radius (m)", gt=0.0, allow_inf_nan=False)
     length: float = _field("length along the axis from base (m)", gt=0.0, allow_inf_nan=False)
     material: str = _field("name of the wall's material")
@@ -420,7 +446,8 @@ class MeshFileSpec(_Spec):
 
     file: str = _field("path of the file; a relative path is relative to the case file's "
                        "folder")
-    scale: float = _field("factor converting the file's units to m (0.001 for mm)", 1.0, gt=0.0,
+    scale: float = _field("factor converting the file's units to m (dimensionless; m per file "
+                                "unit, 0.001 for mm)", 1.0, gt=0.0,
                           allow_inf_nan=False)
 
 
@@ -428,7 +455,7 @@ def _part_models():
     from .walls.parts import PARTS
 
     return [_signature_model(f"Part{_title(name)}", function, name, _summary(function),
-                             tag=("part", name)) for name, function in PARTS.items()]
+                             tag=("type", name)) for name, function in PARTS.items()]
 
 
 PART_MODELS = _part_models()
@@ -438,17 +465,17 @@ def _mesh_source(value):
     from .walls.parts import PARTS
 
     if isinstance(value, BaseModel):  # a validated case being dumped
-        return getattr(value, "part", "from_file")
+        return getattr(value, "type", "from_file")
     if not isinstance(value, dict):
         return None
     if "file" in value:
         return "from_file"
-    return value.get("part") if value.get("part") in PARTS else None
+    return value.get("type") if value.get("type") in PARTS else None
 
 
 MeshSource = Annotated[Union[  # noqa: UP007 - Annotated members need the Union form
     Annotated[MeshFileSpec, Tag("from_file")],
-    *[Annotated[m, Tag(m.model_fields["part"].annotation.__args__[0])] for m in PART_MODELS]],
+    *[Annotated[m, Tag(m.model_fields["type"].annotation.__args__[0])] for m in PART_MODELS]],
     Discriminator(_mesh_source, custom_error_type="granum_mesh",
                   custom_error_message="a mesh file or a part")]
 
@@ -459,7 +486,7 @@ def _mesh_wall_model():
     return _signature_model("MeshSpec", MeshWall.__init__, "mesh wall", _summary(MeshWall)
                             + " (``granum.walls.mesh``).", tag=("type", "mesh"), fields={
         "mesh": (MeshSource, _field("the triangles: {file: path, scale: 1} (an STL/OBJ file) "
-                                    "or {part: name, ...} (granum.walls.parts)")),
+                                    "or {type: part name, ...} (granum.walls.parts)")),
         "material": (str, _field("name of the wall's material")),
         **_WALL_MOTION_FIELDS})
 
@@ -472,13 +499,13 @@ def _region_models():
     from .insertion.region import BoxRegion, CylinderRegion
 
     return [_signature_model(f"Region{_title(cls.name)}", cls.__init__, f"{cls.name} region",
-                             _summary(cls), tag=("region", cls.name))
+                             _summary(cls), tag=("type", cls.name))
             for cls in (BoxRegion, CylinderRegion)]
 
 
 REGION_MODELS = _region_models()
-RegionType = Annotated[_union(REGION_MODELS), Field(discriminator="region")]
-_REGION_FIELD = (RegionType, _field("{region: box, lower, upper} or {region: cylinder, base, "
+RegionType = Annotated[_union(REGION_MODELS), Field(discriminator="type")]
+_REGION_FIELD = (RegionType, _field("{type: box, lower, upper} or {type: cylinder, base, "
                                     "axis, radius, height} (granum.insertion.make_region)"))
 
 
@@ -495,7 +522,8 @@ OutletSpec = _outlet_model()
 class RunSpec(_Spec):
     """How long ``granum run`` runs (``sim.run(steps=)`` or ``sim.run(until=)``); give one."""
 
-    steps: int | None = _field("number of steps from the start (step 0)", None, ge=0)
+    steps: int | None = _field("number of steps from the start (count; from step 0)", None,
+                                ge=0)
     until: float | None = _field("simulated end time (s)", None, gt=0.0, allow_inf_nan=False)
 
 
@@ -532,7 +560,7 @@ def _dataclass_model(cls, tag_key: str, tag: str, prefix: str, summary: str):
             default = f.default_factory()
         else:
             default = ...
-        unit = units.get(f.name)
+        unit = getattr(cls, "parameter_units", {}).get(f.name) or units.get(f.name)
         description = f"{f.name.replace('_', ' ')}" + (f" ({unit})" if unit else "")
         fields[f.name] = (_python_type(hints[f.name]), Field(default, description=description))
     name = prefix + "".join(part.title() for part in re.split(r"[_\W]+", tag))
@@ -550,7 +578,7 @@ def _tagged_union(models: list, tag_key: str):
 
 
 def _law_name_to_mapping(value):
-    return {"law": value} if isinstance(value, str) else value
+    return {"type": value} if isinstance(value, str) else value
 
 
 def _law_union(kind: str):
@@ -560,8 +588,8 @@ def _law_union(kind: str):
     for name in sorted(_REGISTRY[kind]):
         cls = _REGISTRY[kind][name]
         summary = (cls.__doc__ or name).strip().splitlines()[0]
-        models.append(_dataclass_model(cls, "law", name, f"{kind.title()}Law", summary))
-    union = _tagged_union(models, "law")
+        models.append(_dataclass_model(cls, "type", name, f"{kind.title()}Law", summary))
+    union = _tagged_union(models, "type")
     if union is None:
         return None, []
     return Annotated[union, BeforeValidator(_law_name_to_mapping)], models
@@ -569,7 +597,7 @@ def _law_union(kind: str):
 
 def _radius_tag(value):
     if isinstance(value, BaseModel):  # a validated case being dumped
-        return value.distribution
+        return value.type
     if isinstance(value, bool):
         return None
     if isinstance(value, (int, float)):
@@ -577,7 +605,7 @@ def _radius_tag(value):
     if isinstance(value, dict):
         from .distributions import _DISTRIBUTIONS
 
-        name = value.get("distribution")
+        name = value.get("type")
         return name if name in _DISTRIBUTIONS else None
     return None
 
@@ -588,17 +616,28 @@ def _distribution_models():
     models = []
     for name, cls in _DISTRIBUTIONS.items():
         summary = (cls.__doc__ or name).strip().splitlines()[0]
-        models.append(_dataclass_model(cls, "distribution", name, "Distribution", summary))
+        models.append(_dataclass_model(cls, "type", name, "Distribution", summary))
     return models
 
 
 def _radius_type(models):
     members = [Annotated[Annotated[float, Field(gt=0.0, allow_inf_nan=False)], Tag("number")]]
-    members += [Annotated[m, Tag(m.model_fields["distribution"].annotation.__args__[0])]
+    members += [Annotated[m, Tag(m.model_fields["type"].annotation.__args__[0])]
                 for m in models]
     return Annotated[_union(members), Discriminator(
         _radius_tag, custom_error_type="granum_radius",
         custom_error_message="a radius (m) or a size distribution")]
+
+
+_WRITER_CONSTRAINTS = {"every": {"gt": 0.0, "allow_inf_nan": False}, "every_steps": {"ge": 1},
+                       "resolution": {"ge": 3}}
+# the schedule and the cylinder resolution, with their units (the writers' own words give none)
+_WRITER_NOTES = {
+    "every_steps": "number of steps between writes (count); give this or every",
+    "resolution": "segments around a cylinder wall's axis (count, ≥ 3); used for cylinder walls "
+                  "only (planes and meshes are written as they are), so a case without cylinders "
+                  "may leave it at its default",
+}
 
 
 def _writer_models():
@@ -610,14 +649,12 @@ def _writer_models():
         hints = typing.get_type_hints(cls.__init__)
         for parameter in list(inspect.signature(cls.__init__).parameters.values())[1:]:
             default = ... if parameter.default is inspect.Parameter.empty else parameter.default
-            constraints = {}
-            if parameter.name in ("every",):
-                constraints = {"gt": 0.0, "allow_inf_nan": False}
-            elif parameter.name in ("every_steps", "resolution"):
-                constraints = {"ge": 1}
+            constraints = _WRITER_CONSTRAINTS.get(parameter.name, {})
+            description = cls.parameter_docs.get(parameter.name, parameter.name)
+            if parameter.name in _WRITER_NOTES:
+                description = _WRITER_NOTES[parameter.name]
             fields[parameter.name] = (hints.get(parameter.name, Any), Field(
-                default, description=cls.parameter_docs.get(parameter.name, parameter.name),
-                **constraints))
+                default, description=description, **constraints))
         model = create_model(f"Output{cls.__name__}", __config__=STRICT,
                              __doc__=cls.summary, **fields)
         model.__granum_class__ = cls
@@ -636,20 +673,23 @@ _SIMULATION_FIELDS: dict[str, tuple] = {
                 "(granum.ContactModel)", {}),
     "skin": (float | None, "Verlet skin (m); null: 0.2 × the smallest particle radius",
              {"gt": 0.0, "allow_inf_nan": False}),
-    "seed": (int, "seed of every random choice (fills without their own seed)", {"ge": 0}),
-    "threads": (int | None, "Numba threads (null: all); the same case, seed and thread count "
-                "give the same numbers", {"ge": 1}),
-    "time_step_fraction": (float, "dt as a fraction of the Rayleigh time step when dt is null",
+    "seed": (int, "seed of every random choice (dimensionless; fills without their own "
+             "seed)", {"ge": 0}),
+    "threads": (int | None, "Numba threads (count; null: all); the same case, seed and thread "
+                "count give the same numbers", {"ge": 1}),
+    "time_step_fraction": (float, "dt as a fraction of the Rayleigh time step (dimensionless), "
+                           "when dt is null",
                            {"gt": 0.0, "le": 1.0}),
     "allow_large_time_step": (bool, "accept a dt above the Rayleigh time step", {}),
     "expected_impact_speed": (float | None, "impact speed for the Hertz contact-time check "
                               "(m/s); null: from the fall height", {"gt": 0.0,
                                                                      "allow_inf_nan": False}),
-    "overlap_tolerance": (float, "largest overlap at start between particles, as a fraction "
-                          "of the smaller radius, and between a particle and a wall, as a "
-                          "fraction of its radius", {"ge": 0.0, "allow_inf_nan": False}),
+    "overlap_tolerance": (float, "largest overlap at start (dimensionless) between particles, "
+                          "as a fraction of the smaller radius, and between a particle and a "
+                          "wall, as a fraction of its radius", {"ge": 0.0,
+                                                                "allow_inf_nan": False}),
     "sort_every": (int, "sort particles spatially every this many neighbour-list rebuilds "
-                   "(0: never)", {"ge": 0}),
+                   "(count; 0: never)", {"ge": 0}),
     "escape": (Literal["remove", "stop"], "a particle leaving the domain where no outlet "
                "takes it: remove it, count it (summary escaped, escaped_ids) and warn, or stop "
                "the run (granum.guards)", {}),
@@ -674,8 +714,8 @@ class _Schema:
                 description = f"{kind} law: none registered yet (null)"
             else:
                 annotation = union if kind == "normal" else union | None
-                names = ", ".join(m.model_fields["law"].annotation.__args__[0] for m in models)
-                description = (f"{kind} law: a name or {{law: name, parameters}}; one of {names}"
+                names = ", ".join(m.model_fields["type"].annotation.__args__[0] for m in models)
+                description = (f"{kind} law: a name or {{type: name, parameters}}; one of {names}"
                                + ("" if kind == "normal" else "; null for none"))
             contact_fields[kind] = (annotation, Field(default, description=description))
         self.contact = create_model("ContactSpec", __config__=STRICT,
@@ -690,11 +730,11 @@ class _Schema:
             type=(Literal["random"], ...),
             lower=(Vector3, _field("lower corner of the fill region (m), inside the domain")),
             upper=(Vector3, _field("upper corner of the fill region (m), inside the domain")),
-            count=(int, _field("number of spheres", ge=0)),
+            count=(int, _field("number of spheres (count)", ge=0)),
             radius=(radius, _field("radius (m) or size distribution of radii")),
             material=(str, _field("name of the particles' material")),
-            seed=(int | None, _field("seed of this fill; null: derived from the case seed",
-                                     None, ge=0)),
+            seed=(int | None, _field("seed of this fill (dimensionless); null: derived from the "
+                                     "case seed", None, ge=0)),
             velocity=(Vector3 | None, _field("initial velocity of every sphere (m/s)", None)))
         self.lattice = create_model(
             "LatticeFillSpec", __config__=STRICT,
@@ -707,12 +747,13 @@ class _Schema:
                                    gt=0.0, allow_inf_nan=False)),
             radius=(radius, _field("radius (m) or size distribution of radii")),
             material=(str, _field("name of the particles' material")),
-            jitter=(float, _field("random shift as a fraction of each sphere's free gap", 0.0,
+            jitter=(float, _field("random shift as a fraction of each sphere's free gap "
+                                  "(dimensionless)", 0.0,
                                   ge=0.0, lt=1.0)),
-            count=(int | None, _field("number of spheres (null: every lattice site)", None,
+            count=(int | None, _field("number of spheres (count; null: every lattice site)", None,
                                       ge=0)),
-            seed=(int | None, _field("seed of this fill; null: derived from the case seed",
-                                     None, ge=0)),
+            seed=(int | None, _field("seed of this fill (dimensionless); null: derived from the "
+                                     "case seed", None, ge=0)),
             velocity=(Vector3 | None, _field("initial velocity of every sphere (m/s)", None)))
         positive = Annotated[float, Field(gt=0.0, allow_inf_nan=False)]
         self.explicit = create_model(
@@ -736,11 +777,15 @@ class _Schema:
                     "left out come from default_interaction.",
             first=(str, _field("name of one material")),
             second=(str, _field("name of the other (may be the same)")),
-            restitution=(float | None, _field("coefficient of normal restitution, in (0, 1]",
+            restitution=(float | None, _field("coefficient of normal restitution (dimensionless); "
+                                              "null: default_interaction's",
                                               None, gt=0.0, le=1.0)),
-            friction=(float | None, _field("Coulomb sliding friction coefficient (≥ 0)", None,
+            friction=(float | None, _field("Coulomb sliding friction coefficient (dimensionless); "
+                                           "null: default_interaction's", None,
                                            ge=0.0, allow_inf_nan=False)),
-            rolling_friction=(float | None, _field("rolling friction coefficient (≥ 0)", None,
+            rolling_friction=(float | None, _field("rolling friction coefficient (dimensionless; "
+                                                   "read by rolling laws only); null: "
+                                                   "default_interaction's", None,
                                                    ge=0.0, allow_inf_nan=False)),
             contact=(self.contact | None, _field("contact model of this pair; null: the "
                                                  "simulation's", None)))
@@ -1000,24 +1045,24 @@ def _issue_from(error: dict, data, root) -> Issue:
 
         names = list(_DISTRIBUTIONS)
         if isinstance(value, dict):
-            name = value.get("distribution")
-            return Issue(f"{path}.distribution", f"{_show(name)} is not allowed: one of "
+            name = value.get("type")
+            return Issue(f"{path}.type", f"{_show(name)} is not allowed: one of "
                                                  f"{', '.join(names)}{_suggest(name, names)}")
         return Issue(path, f"{_show(value)} is not allowed: a radius in m (a number > 0) or a "
-                           f"size distribution {{distribution: {'|'.join(names)}, ...}}")
+                           f"size distribution {{type: {'|'.join(names)}, ...}}")
     if kind == "granum_mesh":
         from .walls.parts import PARTS
 
         names = list(PARTS)
-        if isinstance(value, dict) and "part" in value:
-            name = value["part"]
-            return Issue(f"{path}.part", f"{_show(name)} is not allowed: one of "
+        if isinstance(value, dict) and "type" in value:
+            name = value["type"]
+            return Issue(f"{path}.type", f"{_show(name)} is not allowed: one of "
                                          f"{', '.join(names)}{_suggest(name, names)}")
         return Issue(path, f"{_show(value)} is not allowed: a mesh file {{file: path, scale: 1}} "
-                           f"or a part {{part: {'|'.join(names)}, ...}}")
+                           f"or a part {{type: {'|'.join(names)}, ...}}")
     if kind == "granum_motion":
-        names = [m.model_fields["motion"].annotation.__args__[0] for m in MOTION_MODELS]
-        return Issue(path, f"{_show(value)} is not allowed: a motion {{motion: "
+        names = [m.model_fields["type"].annotation.__args__[0] for m in MOTION_MODELS]
+        return Issue(path, f"{_show(value)} is not allowed: a motion {{type: "
                            f"{'|'.join(names)}, ...}}, a list of them (applied one after "
                            "another) or null")
     if kind == "literal_error":
@@ -1036,11 +1081,89 @@ def _issue_from(error: dict, data, root) -> Issue:
                        + (f" ({unit.group(1)})" if unit else ""))
 
 
+# -- one spelling for the key that names a kind ------------------------------------------------
+class OldSpellingWarning(FutureWarning):
+    """A case names a kind with an older key (``law:``, ``motion:``, ``region:``, ``part:``,
+    ``distribution:``) instead of ``type:``. A FutureWarning, not a DeprecationWarning: Python
+    hides those outside ``__main__``, and this one is meant for the person writing the case."""
+
+
+def _kind_mappings(data: dict):
+    """``(key path, mapping, old key)`` of every mapping of a case that names a kind."""
+    def items(key):
+        value = data.get(key)
+        return list(enumerate(value)) if isinstance(value, list) else []
+
+    def contact(path, value):
+        if isinstance(value, dict):
+            for kind in ("normal", "tangential", "rolling", "cohesion"):
+                yield f"{path}.{kind}", value.get(kind), "law"
+
+    yield from contact("contact", data.get("contact"))
+    for i, entry in items("interactions"):
+        if isinstance(entry, dict):
+            yield from contact(f"interactions[{i}].contact", entry.get("contact"))
+    for i, entry in items("walls"):
+        if not isinstance(entry, dict):
+            continue
+        motion = entry.get("motion")
+        if isinstance(motion, list):
+            for j, part in enumerate(motion):
+                yield f"walls[{i}].motion[{j}]", part, "motion"
+        else:
+            yield f"walls[{i}].motion", motion, "motion"
+        yield f"walls[{i}].mesh", entry.get("mesh"), "part"
+    for key in ("particles", "factories"):
+        for i, entry in items(key):
+            if isinstance(entry, dict):
+                yield f"{key}[{i}].radius", entry.get("radius"), "distribution"
+    for key in ("factories", "outlets"):
+        for i, entry in items(key):
+            if isinstance(entry, dict):
+                yield f"{key}[{i}].region", entry.get("region"), "region"
+
+
+def _one_spelling(data: dict, origin) -> dict:
+    """``data`` with every kind named by ``type`` (the one key for it in a case file): an older
+    key still works, with an :class:`OldSpellingWarning` naming its path and the new spelling;
+    a mapping with both is refused. Copies what it changes; ``data`` is left as it is."""
+    import copy
+    import warnings
+
+    found = [(path, old) for path, value, old in _kind_mappings(data)
+             if isinstance(value, dict) and old in value]
+    if not found:
+        return data
+    out = copy.deepcopy(data)
+    issues, notes = [], []
+    for path, mapping, old in _kind_mappings(out):
+        if not isinstance(mapping, dict) or old not in mapping:
+            continue
+        if "type" in mapping:
+            issues.append(Issue(f"{path}.{old}", f"{_show(mapping[old])} is not allowed beside "
+                                                 f"type: {_show(mapping['type'])}: name the kind "
+                                                 f"once, with type ({old}: is its old spelling)"))
+            continue
+        items = list(mapping.items())
+        mapping.clear()
+        mapping.update({("type" if k == old else k): v for k, v in items})
+        notes.append(f"{path}.{old}: write {path}.type ({old}: is the old spelling of type:, "
+                     f"which every section of a case file now uses)")
+    if issues:
+        raise CaseError(issues, origin)
+    where = f"case file {origin}" if origin else "case"
+    warnings.warn(f"{where} uses {len(notes)} old spelling{'s' if len(notes) != 1 else ''} "
+                  "(still read):\n  - " + "\n  - ".join(notes), OldSpellingWarning,
+                  stacklevel=1)  # one place: Python's filter then shows a case's notes once
+    return out
+
+
 # -- loading and validating -------------------------------------------------------------------
 def load_case(source) -> tuple[dict, str | None]:
-    """The case mapping from a path (YAML) or a mapping, and its origin (path) if any."""
+    """The case mapping from a path (YAML) or a mapping, and its origin (path) if any; kinds
+    named with an older key than ``type`` are renamed, with a warning (:func:`_one_spelling`)."""
     if isinstance(source, dict):
-        return source, None
+        return _one_spelling(source, None), None
     path = Path(source)
     try:
         text = path.read_text()
@@ -1060,7 +1183,7 @@ def load_case(source) -> tuple[dict, str | None]:
     repeated = _repeated_keys(yaml.compose(text, Loader=yaml.SafeLoader))
     if repeated:
         raise CaseError(repeated, str(path))
-    return data, str(path)
+    return _one_spelling(data, str(path)), str(path)
 
 
 def _repeated_keys(node, path: str = "", seen=None) -> list[Issue]:
@@ -1214,7 +1337,7 @@ def _mesh_from(source, folder: Path):
     if isinstance(source, MeshFileSpec):
         return read_mesh(_mesh_path(source.file, folder), source.scale)
     params = source.model_dump()
-    return PARTS[params.pop("part")](**params)
+    return PARTS[params.pop("type")](**params)
 
 
 def _mesh_issues(path, source, folder: Path) -> list[Issue]:
@@ -1279,7 +1402,7 @@ def _cross_check(spec, issues: list[Issue], folder: Path) -> None:
             if part is None or isinstance(part, str):
                 continue
             params = part.model_dump()
-            name = params.pop("law")
+            name = params.pop("type")
             try:
                 law_class(kind, name)(**params)
             except ConfigurationError as error:
@@ -1300,6 +1423,7 @@ def _cross_check(spec, issues: list[Issue], folder: Path) -> None:
                                           f"already set by interactions[{seen_pairs[pair]}]"))
             seen_pairs.setdefault(pair, index)
         check_contact(f"{path}.contact", interaction.contact)
+    issues.extend(_unused_value_issues(spec, issues))
 
     for index, wall in enumerate(spec.walls):
         path = f"walls[{index}]"
@@ -1355,6 +1479,14 @@ def _cross_check(spec, issues: list[Issue], folder: Path) -> None:
                 issues.append(Issue(f"{path}.radius", f"largest radius {high:.4g} m is not "
                                                       "allowed: a sphere must fit in the fill "
                                                       f"region (smallest side {size:.4g} m)"))
+            if entry.type == "lattice" and entry.seed is not None and entry.jitter == 0.0 \
+                    and not isinstance(entry.radius, BaseModel):
+                # a value with no effect is refused, not ignored (issue #16 item 2)
+                issues.append(Issue(f"{path}.seed", f"{entry.seed!r} is not allowed: null while "
+                                                    "jitter is 0 and the radius one number "
+                                                    "(nothing of this fill is random): give "
+                                                    "jitter > 0 or a size distribution, or "
+                                                    "leave seed out"))
             if entry.type == "lattice" and 2.0 * high > entry.spacing:
                 issues.append(Issue(f"{path}.spacing", f"{entry.spacing!r} is not allowed: at "
                                                        "least the largest diameter "
@@ -1393,7 +1525,7 @@ def _cross_check(spec, issues: list[Issue], folder: Path) -> None:
         note_radius(entry.material, bounds[0])
         low, high = region.bounds()
         issues.extend(_outside_domain(f"{path}.region", low, high, domain, "a factory's region",
-                                      corners=entry.region.region == "box"))
+                                      corners=entry.region.type == "box"))
         size = float(np.min(high - low))
         if 2.0 * bounds[1] > size:
             issues.append(Issue(f"{path}.radius", f"largest radius {bounds[1]:.4g} m is not "
@@ -1423,6 +1555,12 @@ def _cross_check(spec, issues: list[Issue], folder: Path) -> None:
                                       f"({name}, radius {smallest[name]:.4g} m); leave dt out "
                                       f"for {spec.time_step_fraction} × Rayleigh, or set "
                                       "allow_large_time_step: true"))
+    if spec.dt is not None and "time_step_fraction" in spec.model_fields_set:
+        # it scales the Rayleigh step only when dt is derived: with dt given it does nothing
+        issues.append(Issue("time_step_fraction", f"{spec.time_step_fraction!r} is not allowed "
+                                                  "with dt given: it sets dt as a fraction of "
+                                                  "the Rayleigh time step when dt is null; "
+                                                  "leave one of them out"))
     if spec.dt is None and not spec.particles and not spec.factories and spec.run is not None:
         issues.append(Issue("dt", "required key is missing: a case without particles or "
                                   "factories has no Rayleigh time step to derive dt from"))
@@ -1441,6 +1579,33 @@ def _cross_check(spec, issues: list[Issue], folder: Path) -> None:
                                                 f"written by outputs[{seen_types[output.type]}] "
                                                 "(each writer once)"))
         seen_types.setdefault(output.type, index)
+
+
+def _unused_value_issues(spec, issues) -> list[Issue]:
+    """Interaction values set in the case that no law of the pair's contact model reads
+    (``rolling_friction`` without a rolling law): refused, as ``Simulation`` refuses them
+    before a run (:mod:`granum.models.contact.usage`), rather than passed with no effect.
+    Skipped while a material or a law is refused (reported already)."""
+    from .materials import Interaction, Material
+    from .models.contact.usage import unused_settings
+
+    names = [m.name for m in spec.materials]
+    try:
+        materials = [Material(m.name, m.density, m.youngs_modulus, m.poisson_ratio)
+                     for m in spec.materials]
+        contact = _contact_from(spec.contact) or _contact_model_class()()
+        default = _default_interaction(spec)
+        listed = []
+        for i in spec.interactions:
+            values = {k: getattr(i, k) for k in ("restitution", "friction", "rolling_friction")}
+            listed.append((names.index(i.first), names.index(i.second), Interaction(
+                **{k: getattr(default, k) if v is None else v for k, v in values.items()},
+                contact=_contact_from(i.contact),
+                given={k for k, v in values.items() if v is not None})))
+    except (GranumError, ValueError):
+        return []
+    return [Issue(key, f"{_show(value)} is not allowed: {allowed}")
+            for key, value, allowed in unused_settings(materials, default, listed, contact)]
 
 
 def _rigid_particle_issues(spec) -> list[Issue]:
@@ -1722,11 +1887,11 @@ def _plain(value):
 
 
 def law_to_case(part):
-    """A law part as a case value: its name, or ``{law: name, **parameters}`` when a
+    """A law part as a case value: its name, or ``{type: name, **parameters}`` when a
     parameter differs from its default."""
     if part is None:
         return None
-    out = {"law": part.name}
+    out = {"type": part.name}
     default = type(part)() if _has_defaults(type(part)) else None
     for f in dataclasses.fields(part):
         value = getattr(part, f.name)
@@ -1759,7 +1924,7 @@ def distribution_to_case(distribution):
     distribution = make_distribution(distribution)
     if isinstance(distribution, Constant):
         return float(distribution.value)
-    out = {"distribution": distribution.name}
+    out = {"type": distribution.name}
     for f in dataclasses.fields(distribution):
         out[f.name] = _plain(getattr(distribution, f.name))
     return out
@@ -1811,7 +1976,7 @@ def _given_to_case(function, arguments: dict, convert: dict | None = None) -> di
 
 
 def motion_to_case(motion):
-    """A wall motion as a case value: ``{motion: name, ...}`` with the arguments it was made
+    """A wall motion as a case value: ``{type: name, ...}`` with the arguments it was made
     with, a list for a :class:`granum.Composed` one, None for none. Raises TypeError for a
     motion class the case schema does not know."""
     from .walls.motion import MOTIONS, Composed, make_motion
@@ -1823,17 +1988,17 @@ def motion_to_case(motion):
         return [motion_to_case(m) for m in motion.motions]
     if MOTIONS.get(motion.name) is not type(motion) or not hasattr(motion, "arguments"):
         raise TypeError(f"{type(motion).__name__} is not a motion of granum.walls.motion")
-    return {"motion": motion.name, **_given_to_case(type(motion).__init__, motion.arguments)}
+    return {"type": motion.name, **_given_to_case(type(motion).__init__, motion.arguments)}
 
 
 def region_to_case(region) -> dict:
-    """A factory's or outlet's region as ``{region: box|cylinder, ...}``."""
+    """A factory's or outlet's region as ``{type: box|cylinder, ...}``."""
     from .insertion import BoxRegion, CylinderRegion, make_region
 
     region = make_region(region)
     if type(region) not in (BoxRegion, CylinderRegion):
         raise TypeError(f"{type(region).__name__} is not a region of granum.insertion")
-    return {"region": region.name, **_given_to_case(type(region).__init__, region.arguments)}
+    return {"type": region.name, **_given_to_case(type(region).__init__, region.arguments)}
 
 
 def _mesh_source_to_case(source) -> dict:
@@ -1842,8 +2007,8 @@ def _mesh_source_to_case(source) -> dict:
     if "file" in source:
         return {"file": source["file"]} if source["scale"] == 1.0 else dict(source)
     arguments = dict(source)
-    name = arguments.pop("part")
-    return {"part": name, **_given_to_case(PARTS[name], arguments)}
+    name = arguments.pop("part", None) or arguments.pop("type")
+    return {"type": name, **_given_to_case(PARTS[name], arguments)}
 
 
 def _walls_to_case(simulation) -> list[dict]:
@@ -2004,15 +2169,18 @@ def simulation_to_case(simulation) -> dict:
                           "youngs_modulus": m.youngs_modulus,
                           "poisson_ratio": m.poisson_ratio} for m in simulation.materials]
     d = simulation.default_interaction
-    if (d.restitution, d.friction, d.rolling_friction) != (
-            Interaction().restitution, Interaction().friction, Interaction().rolling_friction):
-        case["default_interaction"] = {"restitution": d.restitution, "friction": d.friction,
-                                       "rolling_friction": d.rolling_friction}
+    values = ("restitution", "friction", "rolling_friction")
+    # the values given, and those that differ from where they would come from: a value written
+    # that was never set could be refused as read by no law
+    default = {k: getattr(d, k) for k in values
+               if k in d.given or getattr(d, k) != getattr(Interaction(), k)}
+    if default:
+        case["default_interaction"] = default
     interactions = []
     for (a, b), i in simulation._interactions.items():
         entry = {"first": simulation.materials[a].name, "second": simulation.materials[b].name,
-                 "restitution": i.restitution, "friction": i.friction,
-                 "rolling_friction": i.rolling_friction}
+                 **{k: getattr(i, k) for k in values
+                    if k in i.given or getattr(i, k) != getattr(d, k)}}
         if i.contact is not None:
             entry["contact"] = contact_to_case(i.contact)
         interactions.append(entry)
@@ -2073,8 +2241,8 @@ def normalize_case(source) -> dict:
     data, origin = load_case(source)
     spec = _validate(data, origin)
     out = spec.model_dump(mode="json")
-    default = spec.default_interaction or DefaultInteractionSpec()
-    out["default_interaction"] = default.model_dump(mode="json")
+    default = _default_interaction(spec)
+    out["default_interaction"] = {k: getattr(default, k) for k in _INTERACTION_VALUES}
     out["contact"] = _normal_contact(spec.contact) or _normal_contact(
         schema().contact.model_validate({}))
     for entry, i in zip(out["interactions"], spec.interactions, strict=True):
@@ -2221,7 +2389,7 @@ def _doc(obj) -> str:
 
 
 def _variant_sections(models, key: str) -> list[str]:
-    """Reference sections of the variants of a tagged mapping (``motion: rotation``, ...)."""
+    """Reference sections of the variants of a tagged mapping (``type: rotation``, ...)."""
     out = []
     for model in models:
         tag = _tag_of(model, key)
@@ -2246,6 +2414,12 @@ def reference_markdown() -> str:
         "running it; an error names the key path (`walls[2].radius`), the value and what is "
         "allowed, and suggests the nearest key for a misspelt one.",
         "",
+        "Every mapping that names a kind (a wall, a law, a motion, a part, a region, a size "
+        "distribution, a writer) names it with `type:`. The older keys `law:`, `motion:`, "
+        "`part:`, `region:` and `distribution:` are still read, with a warning naming each key "
+        "path and its new spelling; a mapping that gives both is refused. Every number states "
+        "its unit (SI) or `dimensionless` or `count`, and its range.",
+        "",
         "## Top level — `granum.Simulation(...)` and the composition calls",
         "",
         *_table(s.root),
@@ -2257,7 +2431,7 @@ def reference_markdown() -> str:
         "## `contact` — `granum.ContactModel(normal, tangential, rolling, cohesion)`",
         "",
         "Also the `contact` of an interaction. Each part is a law name (`normal: hertz`) or a "
-        "mapping `{law: name, parameter: value, ...}`.",
+        "mapping `{type: name, parameter: value, ...}`.",
         "",
         *_table(s.contact),
         "",
@@ -2267,10 +2441,10 @@ def reference_markdown() -> str:
         if not models:
             out += ["None registered yet.", ""]
         for model in models:
-            out += [f"#### `law: {_tag_of(model, 'law')}` — "
+            out += [f"#### `type: {_tag_of(model, 'type')}` — "
                     f"`granum.{model.__granum_class__.__name__}`", "", _doc(model), ""]
             if len(model.model_fields) > 1:
-                out += [*_table(model, skip=("law",)), ""]
+                out += [*_table(model, skip=("type",)), ""]
             else:
                 out += ["No parameters.", ""]
     out += [
@@ -2297,20 +2471,20 @@ def reference_markdown() -> str:
     out += ["### `mesh` — a mesh file or a part (`granum.walls.parts`)", "",
             "`{file: path, scale: 1}` reads an STL or OBJ file (`granum.read_mesh(path, scale)`; "
             "a relative path is relative to the case file's folder, and `granum check` reads it). "
-            "`{part: name, ...}` generates a machine part with its arguments "
+            "`{type: part name, ...}` generates a machine part with its arguments "
             "(`granum.walls.parts.<name>(...)`). A case written from a simulation names the file "
             "by its absolute path; the case hash covers the file's contents, not its path.", "",
             "#### `file` — `granum.read_mesh(path, scale)`", "", _doc(MeshFileSpec), "",
             *_table(MeshFileSpec), ""]
     for model in PART_MODELS:
-        tag = _tag_of(model, "part")
-        out += [f"#### `part: {tag}` — `granum.walls.parts.{tag}(...)`", "", _doc(model), "",
-                *_table(model, skip=("part",)), ""]
+        tag = _tag_of(model, "type")
+        out += [f"#### `type: {tag}` — `granum.walls.parts.{tag}(...)`", "", _doc(model), "",
+                *_table(model, skip=("type",)), ""]
     out += ["### `motion` — `granum.walls.motion` (`make_motion`)", "",
-            "A mapping `{motion: name, ...}` or a list of them, applied one after another "
+            "A mapping `{type: name, ...}` or a list of them, applied one after another "
             "(`granum.Composed`: a tine spinning about its axis carried along a field). Every "
             "motion starts at `start` (s); before it the wall rests in its reference pose.", ""]
-    out += _variant_sections(MOTION_MODELS, "motion")
+    out += _variant_sections(MOTION_MODELS, "type")
     out += ["## `particles[]`", "", "Applied in order; each entry has a `type`.", ""]
     calls = {"random": "sim.fill_random(...)", "lattice": "sim.fill_lattice(...)",
              "explicit": "sim.add_particles(...)"}
@@ -2322,9 +2496,9 @@ def reference_markdown() -> str:
             "A number is a single size. A mapping names a `distribution`:", ""]
     for model in s.distributions:
         cls = model.__granum_class__
-        out += [f"#### `distribution: {_tag_of(model, 'distribution')}` — "
+        out += [f"#### `type: {_tag_of(model, 'type')}` — "
                 f"`granum.{cls.__name__}`", "", _doc(model), "",
-                *_table(model, skip=("distribution",)), ""]
+                *_table(model, skip=("type",)), ""]
     out += ["## `factories[]` — `sim.add_factory(granum.Factory(...))`", "",
             _doc(s.factory) + " Its counts (`factory.inserted`, `inserted_mass`) and random "
             "state are kept in checkpoints, so a resumed run inserts the same particles.", "",
@@ -2335,7 +2509,7 @@ def reference_markdown() -> str:
             "### `region` — `granum.insertion.make_region`", "",
             "A factory's region must lie inside the domain, clear of the walls (checked when "
             "the run starts).", ""]
-    out += _variant_sections(REGION_MODELS, "region")
+    out += _variant_sections(REGION_MODELS, "type")
     out += ["## `run` — `sim.run(steps=)` or `sim.run(until=)`", "", _doc(RunSpec), "",
             *_table(RunSpec), "",
             "## `outputs[]` — `sim.add_output(writer)`", "",

@@ -2,11 +2,15 @@
 
 import copy
 import inspect
+import re
+import types
+import typing
 from pathlib import Path
 
 import numpy as np
 import pytest
 import yaml
+from pydantic import BaseModel
 
 import granum as gr
 from granum import case as gc
@@ -30,7 +34,7 @@ def base_case() -> dict:
                    "material": "steel", "open_top": True}],
         "particles": [{"type": "random", "lower": [0.005, 0.005, 0.05],
                        "upper": [0.045, 0.045, 0.095], "count": 20,
-                       "radius": {"distribution": "uniform", "low": 3e-3, "high": 3.5e-3},
+                       "radius": {"type": "uniform", "low": 3e-3, "high": 3.5e-3},
                        "material": "soybean"}],
         "run": {"steps": 20},
         "outputs": [{"type": "series_csv", "every_steps": 10}],
@@ -98,9 +102,9 @@ BAD_INPUTS = [
     ("fill region upside down", _set("particles.0.lower", [0.005, 0.005, 0.099]),
      "particles[0].upper", "greater than lower"),
     ("dt above the Rayleigh limit", _set("dt", 1e-3), "dt", "Rayleigh time step"),
-    ("unknown distribution", _set("particles.0.radius", {"distribution": "normall",
+    ("unknown distribution", _set("particles.0.radius", {"type": "normall",
                                                          "mean": 3e-3, "std": 1e-4}),
-     "particles[0].radius.distribution", "did you mean 'normal'"),
+     "particles[0].radius.type", "did you mean 'normal'"),
     ("distribution high below low", _set("particles.0.radius.high", 2e-3),
      "particles[0].radius.high", "≥ low"),
     ("radius a word", _set("particles.0.radius", "big"), "particles[0].radius",
@@ -119,10 +123,10 @@ BAD_INPUTS = [
      "largest diameter"),
     ("unknown normal law", _set("contact", {"normal": "hertzz"}), "contact.normal",
      "did you mean 'hertz'"),
-    ("law parameter out of range", _set("contact", {"normal": {"law": "linear",
+    ("law parameter out of range", _set("contact", {"normal": {"type": "linear",
                                                                "stiffness": -5}}),
      "contact.normal.stiffness", "> 0"),
-    ("unknown law parameter", _set("contact", {"normal": {"law": "hertz",
+    ("unknown law parameter", _set("contact", {"normal": {"type": "hertz",
                                                           "allow_atraction": True}}),
      "contact.normal.allow_atraction", "did you mean 'allow_attraction'"),
     ("gravity of two numbers", _set("gravity", [0, -9.81]), "gravity", "three numbers"),
@@ -138,6 +142,25 @@ BAD_INPUTS = [
     ("output written twice", _append("outputs", {"type": "series_csv", "every": 0.1}),
      "outputs[1].type", "already written"),
     ("too many threads", _set("threads", 4096), "threads", "Numba threads"),
+    # values no law of the pair's contact model reads (issue #16 item 2): refused, with the fix
+    ("rolling friction without a rolling law", _set("interactions.0.rolling_friction", 0.05),
+     "interactions[0].rolling_friction", "name a rolling law (contact: {rolling: epsd}; one "
+     "of constant_torque, epsd), or leave rolling_friction out"),
+    ("default rolling friction without a rolling law",
+     _set("default_interaction", {"rolling_friction": 0.05}),
+     "default_interaction.rolling_friction", "name a rolling law"),
+    ("friction without a tangential law", _set("contact", {"tangential": None}),
+     "interactions[0].friction", "name a tangential law"),
+    ("time step fraction beside a time step", lambda c: c.update(dt=1e-6,
+                                                                time_step_fraction=0.1),
+     "time_step_fraction", "with dt given"),
+    ("lattice seed with nothing random", _append("particles", {
+        "type": "lattice", "lower": [0.005, 0.005, 0.005], "upper": [0.045, 0.045, 0.045],
+        "spacing": 0.008, "radius": 3e-3, "material": "soybean", "seed": 4}),
+     "particles[1].seed", "nothing of this fill is random"),
+    ("restitution beside laws that do not damp with it",
+     _set("contact", {"normal": "thornton_ning", "tangential": None}),
+     "interactions[0].restitution", "thornton_ning"),
     ("duplicate interaction pair", _append("interactions", {"first": "soybean",
                                                             "second": "soybean"}),
      "interactions[1]", "already set"),
@@ -164,6 +187,16 @@ def test_bad_input_names_key_path_and_what_is_allowed(name, edit, path, words):
     assert path in issues, f"{name}: expected {path}, got {caught.value}"
     assert words in issues[path], f"{name}: {issues[path]!r} lacks {words!r}"
     assert path in str(caught.value)
+
+
+def test_a_value_a_law_reads_passes_and_a_zero_asks_for_nothing():
+    case = base_case()
+    case["interactions"][0]["rolling_friction"] = 0.05
+    case["contact"] = {"rolling": "epsd"}
+    gc.validate_case(case)
+    case = base_case()
+    case["interactions"][0]["rolling_friction"] = 0.0   # what no rolling law does
+    gc.validate_case(case)
 
 
 def test_a_bad_file_names_the_file_and_yaml_errors_give_the_line(tmp_path):
@@ -219,7 +252,7 @@ def test_every_registered_law_and_distribution_is_in_the_schema():
 
     s = gc.schema()
     for kind in KINDS:
-        tags = [m.model_fields["law"].annotation.__args__[0] for m in s.laws[kind]]
+        tags = [m.model_fields["type"].annotation.__args__[0] for m in s.laws[kind]]
         assert tags == known_laws(kind)
     assert [m.__granum_class__ for m in s.distributions] == list(_DISTRIBUTIONS.values())
 
@@ -312,3 +345,136 @@ def test_to_case_refuses_what_case_files_cannot_say():
     sim.add_wall(gr.MeshWall((np.eye(3) * 0.01, np.array([[0, 1, 2]])), steel))
     with pytest.raises(gc.CaseError, match=r"walls\[1\].*no case-file form"):
         sim.to_case()
+
+
+# -- every numeric key states its unit (issue #16 item 9) ----------------------------------------
+# What a unit may be: SI symbols and their products, angles, or an explicit marker for pure
+# numbers ("dimensionless") and counts ("count"). A bare word such as "hamaker" is none.
+_UNIT = re.compile(r"^(dimensionless|count|degrees|rpm|Hz|1/s|(?:m|s|kg|Pa|N|J|rad|W)"
+                   r"(?:[²³]|\^\S+|[·/*](?:m|s|kg|Pa|N|J|rad)[²³]?|\{[^}]*\}|\(.*\))*)$")
+
+
+def _numeric(annotation) -> bool:
+    origin = typing.get_origin(annotation)
+    if origin is typing.Annotated:
+        return _numeric(typing.get_args(annotation)[0])
+    if origin in (typing.Union, types.UnionType, list, tuple):
+        return any(_numeric(a) for a in typing.get_args(annotation))
+    return annotation in (int, float)
+
+
+def _schema_models(root) -> list:
+    seen, todo = [], [root]
+    while todo:
+        annotation = todo.pop()
+        if typing.get_origin(annotation) is not None:
+            todo += [a for a in typing.get_args(annotation) if isinstance(a, type)
+                     or typing.get_origin(a) is not None]
+        elif isinstance(annotation, type) and issubclass(annotation, BaseModel) \
+                and annotation not in seen:
+            seen.append(annotation)
+            todo += [f.annotation for f in annotation.model_fields.values()]
+    return seen
+
+
+def _units_of(description: str) -> list[str]:
+    """What follows each opening parenthesis up to a comma, semicolon or parenthesis:
+    ``radius (m)``, ``(Pa, > 0)``, ``(dimensionless, in (0, 1]; ...)``."""
+    return [item.strip() for item in re.findall(r"\(([^,;()]*)", description or "")]
+
+
+def test_every_numeric_key_states_its_unit():
+    missing = []
+    for model in _schema_models(gc.schema().root):
+        for name, field in model.model_fields.items():
+            if _numeric(field.annotation) and not any(
+                    _UNIT.match(unit) for unit in _units_of(field.description)):
+                missing.append(f"{model.__name__}.{name}: {field.description!r}")
+    assert not missing, "numeric keys without a unit:\n" + "\n".join(missing)
+
+
+# -- one key names a kind: type (issue #16 item 6) -----------------------------------------------
+def _old_spelling_case() -> dict:
+    """base_case with every kind the older keys named: law, distribution, motion, part, region."""
+    case = base_case()
+    case["contact"] = {"normal": {"law": "hertz"}, "tangential": {"law": "mindlin"}}
+    case["particles"][0]["radius"] = {"distribution": "uniform", "low": 3e-3, "high": 3.5e-3}
+    case["walls"].append({"type": "mesh", "material": "steel", "mesh": {
+        "part": "disc", "center": [0.025, 0.025, 0.002], "normal": [0, 0, 1], "radius": 0.01},
+        "motion": [{"motion": "vibration", "direction": [0, 0, 1], "amplitude": 1e-4,
+                    "frequency": 10.0}]})
+    case["factories"] = [{"region": {"region": "box", "lower": [0.01, 0.01, 0.06],
+                                     "upper": [0.04, 0.04, 0.09]},
+                          "material": "soybean", "radius": 3e-3, "rate": 100.0}]
+    case["outlets"] = [{"region": {"region": "cylinder", "base": [0.025, 0.025, 0.0],
+                                   "axis": [0, 0, 1], "radius": 0.02, "height": 0.004}}]
+    return case
+
+
+def _new_spelling(value):
+    """The same case written with type: everywhere (renaming the older keys by hand)."""
+    if isinstance(value, list):
+        return [_new_spelling(v) for v in value]
+    if isinstance(value, dict):
+        return {("type" if k in ("law", "distribution", "part", "region") and isinstance(v, str)
+                 or (k == "motion" and isinstance(v, str)) else k): _new_spelling(v)
+                for k, v in value.items()}
+    return value
+
+
+def test_old_spellings_load_to_the_same_simulation_and_warn():
+    old = _old_spelling_case()
+    new = _new_spelling(old)
+    assert "law" not in str(new) and "'distribution'" not in str(new)
+    with pytest.warns(gc.OldSpellingWarning) as caught:
+        old_normal = gc.normalize_case(old)
+    text = str(caught[0].message)
+    for path, key in [("contact.normal", "law"), ("particles[0].radius", "distribution"),
+                      ("walls[1].mesh", "part"), ("walls[1].motion[0]", "motion"),
+                      ("factories[0].region", "region"), ("outlets[0].region", "region")]:
+        assert f"{path}.{key}: write {path}.type" in text, path
+    import warnings
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")          # the new spelling warns of nothing
+        assert gc.normalize_case(new) == old_normal
+        assert gc.case_hash(new) == gc.case_hash(copy.deepcopy(new))
+    with pytest.warns(gc.OldSpellingWarning):
+        sim = gc.build_simulation(old)
+    assert gc.simulation_to_case(sim) == gc.simulation_to_case(gc.build_simulation(new))
+    assert old == _old_spelling_case()          # the caller's mapping is left as it was
+
+
+def test_a_kind_named_by_both_spellings_is_refused():
+    case = base_case()
+    case["particles"][0]["radius"]["distribution"] = "normal"
+    with pytest.raises(gc.CaseError) as error:
+        gc.validate_case(case)
+    assert error.value.paths == ["particles[0].radius.distribution"]
+    assert "beside type: 'uniform'" in str(error.value) and "once, with type" in str(error.value)
+
+
+def test_cases_written_back_use_type_only():
+    sim = gc.build_simulation(_new_spelling(_old_spelling_case()))
+    text = gc.dump_case(gc.simulation_to_case(sim))
+    for old in ("law:", "distribution:", "part:", "region: {region", "motion: {motion",
+                "- motion:"):
+        assert old not in text, old
+
+
+def test_the_python_mappings_take_type_and_still_the_older_keys():
+    from granum.distributions import make_distribution
+    from granum.insertion import make_region
+    from granum.models.contact.base import make_law
+    from granum.walls.motion import make_motion
+
+    assert make_law("normal", {"type": "hertz"}) == make_law("normal", {"law": "hertz"})
+    assert make_distribution({"type": "constant", "value": 1e-3}) == make_distribution(
+        {"distribution": "constant", "value": 1e-3})
+    assert type(make_motion({"type": "translation", "velocity": [1, 0, 0]})) is type(
+        make_motion({"motion": "translation", "velocity": [1, 0, 0]}))
+    box = {"lower": [0, 0, 0], "upper": [1, 1, 1]}
+    assert make_region({"type": "box", **box}).bounds()[1].tolist() == make_region(
+        {"region": "box", **box}).bounds()[1].tolist()
+    with pytest.raises(gr.ConfigurationError) as error:
+        make_law("normal", {"type": "hertz", "law": "linear"})
+    assert error.value.key == "contact.normal.law" and "once, as type" in str(error.value)

@@ -32,7 +32,7 @@ from dataclasses import dataclass
 
 from numba import njit
 
-from ...errors import require_positive, require_range
+from ...errors import ConfigurationError, require_positive, require_range
 from .base import LawPart, register
 from .hertz import DAMPING_FACTOR
 
@@ -98,6 +98,17 @@ class EEPA(LawPart):
     loading_stiffness: float | None = None
     damping_scale: float = 1.0
 
+    # unit, range and meaning of each parameter (the case-file reference)
+    parameter_units = {
+        "plasticity_ratio": "dimensionless, in [0, 1); λ_p",
+        "exponent": "dimensionless, in [1, 2]; n of the loading branch",
+        "adhesion_exponent": "dimensionless, in (0, 3]; χ of the adhesive branch",
+        "pull_off_force": "N, ≥ 0; constant pull-off f0",
+        "surface_energy": "J/m², ≥ 0; Δγ; 0 when adhesion_stiffness is given",
+        "adhesion_stiffness": "N/m^χ, ≥ 0; k_adh; null: from surface_energy",
+        "loading_stiffness": "N/m^n, > 0; k1; null: (4/3) E* R*^(2-n)",
+        "damping_scale": "dimensionless, ≥ 0; multiplies the restitution damping; 0: none",
+    }
     kind = "normal"
     name = "eepa"
     properties = ("youngs_eff", "damping_ratio", "stiffness", "plasticity_ratio", "exponent",
@@ -121,6 +132,15 @@ class EEPA(LawPart):
                           high_open=True, unit="N/m^χ")
         if self.loading_stiffness is not None:
             require_positive(key + "loading_stiffness", self.loading_stiffness, "N/m^n")
+        if self.adhesion_stiffness is not None and self.surface_energy != 0.0:
+            # k_adh given replaces the one derived from Δγ: Δγ would have no effect
+            raise ConfigurationError(key + "surface_energy", self.surface_energy,
+                                     "0 when adhesion_stiffness is given (k_adh is then used "
+                                     "as given, not derived from Δγ): give one of them")
+
+    def ignores(self):
+        # damping_scale 0 turns the restitution damping off
+        return ("restitution",) if self.damping_scale == 0.0 else ()
 
     def pair_values(self, pair):
         return {

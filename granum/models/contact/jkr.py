@@ -101,6 +101,11 @@ class JKR(LawPart):
     work_of_adhesion: float = 0.05
     damping_scale: float = 1.0
 
+    # unit, range and meaning of each parameter (the case-file reference)
+    parameter_units = {
+        "work_of_adhesion": "J/m², > 0; Γ, pull-off (3/2) π Γ R*",
+        "damping_scale": "dimensionless, ≥ 0; multiplies the restitution damping; 0: none",
+    }
     kind = "normal"
     name = "jkr"
     properties = ("youngs_eff", "damping_ratio", "work", "damping_scale")
@@ -112,6 +117,10 @@ class JKR(LawPart):
         require_positive("contact.normal.work_of_adhesion", self.work_of_adhesion, "J/m²")
         require_range("contact.normal.damping_scale", self.damping_scale, 0.0, math.inf,
                       high_open=True)
+
+    def ignores(self):
+        # damping_scale 0 turns the restitution damping off
+        return ("restitution",) if self.damping_scale == 0.0 else ()
 
     def pair_values(self, pair):
         return {"work": self.work_of_adhesion, "damping_scale": self.damping_scale}

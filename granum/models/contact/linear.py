@@ -56,6 +56,12 @@ class Linear(LawPart):
     damping: float | None = None
     allow_attraction: bool = True
 
+    # unit, range and meaning of each parameter (the case-file reference)
+    parameter_units = {
+        "stiffness": "N/m, > 0; k_n; or contact_time",
+        "contact_time": "s, > 0; the contact duration that sets k_n; or stiffness",
+        "damping": "N·s/m, ≥ 0; c_n; null: from the restitution",
+    }
     kind = "normal"
     name = "linear"
     properties = ("damping_ratio", "stiffness", "contact_time", "damping", "attraction")
@@ -71,6 +77,11 @@ class Linear(LawPart):
             require_positive("contact.normal.contact_time", self.contact_time, "s")
         if self.damping is not None and not float(self.damping) >= 0.0:
             raise ConfigurationError("contact.normal.damping", self.damping, "a number ≥ 0 N·s/m")
+
+    def ignores(self):
+        # with its own stiffness and damping the restitution enters neither k nor c
+        return ("restitution",) if self.stiffness is not None and self.damping is not None \
+            else ()
 
     def pair_values(self, pair):
         return {

@@ -33,7 +33,7 @@ from dataclasses import dataclass
 
 from numba import njit
 
-from ...errors import require_positive, require_range
+from ...errors import ConfigurationError, require_positive, require_range
 from .base import LawPart, register
 
 # Willett et al. 2000: F* = 1 / (1 + 1.05 S̄ + 2.5 S̄²)
@@ -82,6 +82,15 @@ class LiquidBridge(LawPart):
     viscosity: float = 0.0
     min_separation: float | None = None
 
+    # unit, range and meaning of each parameter (the case-file reference)
+    parameter_units = {
+        "surface_tension": "N/m, > 0; γ of the liquid, water 0.072",
+        "bridge_volume": "m³, > 0; liquid volume V of one bridge",
+        "contact_angle": "degrees, in [0, 90); θ of the liquid on the solid",
+        "viscosity": "Pa·s, ≥ 0; η of the liquid, water 1e-3; 0: no lubrication force",
+        "min_separation": "m, > 0; s_min bounding the gap of the viscous force, with viscosity "
+                          "> 0 only; null: 0.001 R*",
+    }
     kind = "cohesion"
     name = "liquid_bridge"
     properties = ("surface_tension", "cos_angle", "volume", "viscosity", "min_separation",
@@ -100,6 +109,12 @@ class LiquidBridge(LawPart):
                       unit="Pa·s")
         if self.min_separation is not None:
             require_positive(key + "min_separation", self.min_separation, "m")
+            if self.viscosity == 0.0:
+                # s_min only bounds the viscous force's gap: without viscosity it does nothing
+                raise ConfigurationError(key + "min_separation", self.min_separation,
+                                         "null while viscosity is 0 (s_min bounds the gap of "
+                                         "the viscous force only): give viscosity > 0 or "
+                                         "leave min_separation out")
 
     @property
     def rupture_distance(self) -> float:
