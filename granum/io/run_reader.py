@@ -28,6 +28,7 @@ from pathlib import Path
 import numpy as np
 
 from . import run_folder
+from . import units as units_table
 from .frame_reader import ContactFrame, FrameSeries, ParticleFrame, RunReadError, WallFrame
 
 SERIES = "series.csv"
@@ -37,20 +38,11 @@ CASE_COPY = "case.yaml"
 #: a wall's load columns in series.csv: ``<label>_force_x`` … ``<label>_torque_z``
 WALL_COLUMN = re.compile(r"^(?P<label>.+)_(?P<kind>force|torque)_(?P<axis>[xyz])$")
 
-#: units of granum's own series columns, for runs written before series.meta.json existed
-KNOWN_UNITS = {"time": "s", "step": "", "particles": "", "kinetic_energy": "J",
-               "rotational_energy": "J", "potential_energy": "J", "contact_count": "",
-               "mass_in_domain": "kg"}
-
-
 def column_unit(name: str) -> str | None:
-    """The unit of one of granum's series columns, or None when the name is not one of them."""
-    if name in KNOWN_UNITS:
-        return KNOWN_UNITS[name]
-    match = WALL_COLUMN.match(name)
-    if match:
-        return "N" if match["kind"] == "force" else "N·m"
-    return None
+    """The unit of one of granum's own series columns (from :mod:`granum.io.units`, the one
+    table the writers use too), or None when the name is not one of them."""
+    unit, description = units_table.describe(name)
+    return unit if description else None
 
 
 class _FileCache:
@@ -218,9 +210,8 @@ class Run:
             keep = [c for c in ("time", "step") if c in series]
             table = series[keep + list(columns.values())].rename(
                 columns={long: short for short, long in columns.items()})
-            table.attrs["units"] = {"time": "s", "step": "",
-                                    **{s: "N" if s.startswith("force") else "N·m"
-                                       for s in columns}}
+            table.attrs["units"] = {short: units_table.unit(long) for short, long in
+                                    {"time": "time", "step": "step", **columns}.items()}
             out[label] = table
         return out
 

@@ -131,6 +131,13 @@ def test_a_run_in_progress_is_followed(tmp_path):
         _ = run.series
     (tmp_path / "series.csv").write_text("time,step,hopper_force_z\n0.0,0,1.5\n")
     assert run.units == {"time": "s", "step": "", "hopper_force_z": "N"}
+    # the fallback is the writers' own table (granum.io.units), so factory and outlet totals
+    # of a run without series.meta.json keep their units too
+    (tmp_path / "series.csv").write_text("time,step,hopper_force_z,outlet0_mass_flow,"
+                                         "factory0_inserted_mass,mystery\n0.0,0,1.5,0,0,1\n")
+    assert run.units == {"time": "s", "step": "", "hopper_force_z": "N",
+                         "outlet0_mass_flow": "kg/s", "factory0_inserted_mass": "kg"}
+    (tmp_path / "series.csv").write_text("time,step,hopper_force_z\n0.0,0,1.5\n")
     assert run.wall_loads["hopper"]["force_z"].tolist() == [1.5]
     (tmp_path / "series.csv").write_text("time,step,hopper_force_z,outlet_rate\n"
                                          "0.0,0,1.5,0\n0.1,1,2.5,0.25\n")
