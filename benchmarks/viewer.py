@@ -5,6 +5,7 @@ granum's own writers (particle frames, box walls, series.csv), then, in headless
 - ``granum view`` as a user starts it (a new Python process: imports, server start), page
   load, first frame drawn — the time from starting the command to the first frame on screen;
 - the page's own timing (``firstFrameMs``: from the page's request to its first frame drawn);
+- the time until the whole run's colour range (every frame read once) recolours it;
 - the server's time per frame request (meshio read + float32 packing, ``X-Granum-Seconds``),
   for a frame read for the first time and for a frame read again (cached).
 
@@ -83,7 +84,7 @@ def main() -> None:
               f"{time.perf_counter() - t0:.1f} s ({frame_bytes / 1e6:.2f} MB a frame)")
         env = {**os.environ, "PYTHONPATH": str(ROOT) + os.pathsep +
                os.environ.get("PYTHONPATH", "")}
-        opens, page_ms = [], []
+        opens, page_ms, whole_run = [], [], []
         with Chromium(width=1200, height=800) as browser:
             for _ in range(args.repeat):
                 started = time.perf_counter()
@@ -100,6 +101,10 @@ def main() -> None:
                     assert status["state"] == "ready", status
                     assert int(status["particles"]) == args.particles
                     page_ms.append(float(status["firstFrameMs"]))
+                    # then the colours over the whole run's range (read from every frame)
+                    browser.wait_for("(s => s.rangeOver === 'run' ? 'yes' : '')"
+                                     "(document.getElementById('status').dataset)", timeout=120)
+                    whole_run.append(time.perf_counter() - started)
                     cold = [seconds_per_request(f"{url}api/particles?frame={i}&field=velocity")
                             for i in range(1, args.frames)]
                     warm = [seconds_per_request(f"{url}api/particles?frame={i}&field=velocity")
@@ -110,6 +115,8 @@ def main() -> None:
         print(f"granum view, start to first frame drawn ({args.particles} particles): "
               f"median {statistics.median(opens):.2f} s (runs: "
               + ", ".join(f"{t:.2f}" for t in opens) + ")")
+        print(f"… to the frame coloured over the whole run's range ({args.frames} frames "
+              f"read): median {statistics.median(whole_run):.2f} s")
         print(f"page's own time, request to first frame drawn: median "
               f"{statistics.median(page_ms) / 1000:.2f} s")
         print(f"server per frame request: first read {1000 * statistics.median(cold):.0f} ms, "

@@ -4,7 +4,8 @@ Everything is read from the files a run writes (``particles.pvd`` and its frames
 ``walls.pvd`` and its frames, ``series.csv`` with its ``series.meta.json`` sidecar), never
 from a running simulation, so the viewer shows a finished run and one in progress alike: the
 ``.pvd`` indexes are re-read whenever they change on disk (they are replaced atomically after
-every frame, :mod:`granum.io.pvd`, so a read never sees a torn index).
+every frame, :mod:`granum.io.pvd`, so a read never sees a torn index). The index and frame
+reading is :mod:`granum.io.frame_reader`'s, the layer ``granum.open_run`` reads with.
 
 A frame goes to the page as one little-endian message: a 4-byte length, a JSON header padded
 with spaces to a multiple of 4 bytes, then float32 arrays (positions, radii, the chosen field)
@@ -17,44 +18,12 @@ from __future__ import annotations
 import csv
 import json
 import threading
-import xml.etree.ElementTree as ElementTree
 from pathlib import Path
 
 import numpy as np
 
 from ..errors import ConfigurationError
-
-
-def read_index(path: Path) -> list[tuple[float, str]]:
-    """``(time, relative file)`` of every frame a ``.pvd`` lists whose file exists, by time."""
-    if not path.is_file():
-        return []
-    try:
-        root = ElementTree.parse(path).getroot()
-    except ElementTree.ParseError:
-        return []  # never torn (atomic writes), but a hand-edited index may be broken
-    frames = []
-    for entry in root.iter("DataSet"):
-        name = entry.get("file")
-        try:
-            time = float(entry.get("timestep"))
-        except (TypeError, ValueError):
-            continue  # no time: nowhere to put it on the slider
-        if name and np.isfinite(time) and (path.parent / name).is_file():
-            frames.append((time, name))
-    return sorted(frames, key=lambda frame: frame[0])
-
-
-def nearest(times: list[float], time: float) -> int | None:
-    """Index of the entry of ``times`` (sorted) nearest ``time``; the earlier on a tie."""
-    if not times:
-        return None
-    i = int(np.searchsorted(times, time))
-    if i == 0:
-        return 0
-    if i == len(times):
-        return len(times) - 1
-    return i if times[i] - time < time - times[i - 1] else i - 1
+from ..io.frame_reader import FrameSeries, ParticleFrame, RunReadError, WallFrame
 
 
 def pack(header: dict, arrays: list[np.ndarray]) -> bytes:
@@ -78,49 +47,9 @@ def scalar(values: np.ndarray) -> np.ndarray:
     return np.sqrt(np.sum(values ** 2, axis=tuple(range(1, values.ndim))))
 
 
-def read_frame(path: Path):
-    """A VTU frame as a meshio mesh. meshio 5.3 cannot read back a frame with no points (it
-    concatenates zero compressed blocks and fails), which is what a factory-fed run writes
-    before its first particle; such a frame is read as an empty mesh with the fields its XML
-    header names."""
-    import meshio
-
-    try:
-        return meshio.read(path)
-    except ValueError:
-        root = ElementTree.parse(path).getroot()
-        piece = root.find("./UnstructuredGrid/Piece")
-        if piece is None or int(piece.get("NumberOfPoints", "-1")) != 0:
-            raise
-        fields = {}
-        for array in piece.iterfind("./PointData/DataArray"):
-            components = int(array.get("NumberOfComponents", "1"))
-            shape = (0,) if components == 1 else (0, components)
-            fields[array.get("Name")] = np.zeros(shape)
-        return meshio.Mesh(np.zeros((0, 3)), [], point_data=fields)
-
-
-class _Cache:
-    """Frames by (file, modification time): a frame is read once, however often the
-    page asks for it (play loops, field changes). Kept small: a 50,000-particle frame is a few
-    MB as float64."""
-
-    def __init__(self, size: int = 8):
-        self.size = size
-        self.items: dict = {}
-        self.lock = threading.Lock()
-
-    def get(self, path: Path):
-        key = (str(path), path.stat().st_mtime_ns)
-        with self.lock:
-            if key in self.items:
-                return self.items[key]
-        mesh = read_frame(path)
-        with self.lock:
-            self.items[key] = mesh
-            while len(self.items) > self.size:
-                self.items.pop(next(iter(self.items)))
-        return mesh
+def _finite_range(values: np.ndarray) -> tuple[float, float] | None:
+    finite = values[np.isfinite(values)]
+    return (float(finite.min()), float(finite.max())) if len(finite) else None
 
 
 class RunFolder:
@@ -131,20 +60,40 @@ class RunFolder:
         if not self.folder.is_dir():
             raise ConfigurationError("RUN_FOLDER", str(folder),
                                      "an existing folder written by granum run (or Runner)")
-        self._cache = _Cache()
+        self._particles = FrameSeries(self.folder / "particles.pvd", ParticleFrame)
+        self._walls = FrameSeries(self.folder / "walls.pvd", WallFrame)
+        # the server answers requests from several threads; the series keep a small cache
+        self._lock = threading.Lock()
+        # (field, frame file, step, time, mtime) -> the field's (min, max) in that frame, or None
+        # when it has no finite value: a run's colour range is read from each frame once
+        self._ranges: dict = {}
 
     def prefetch(self) -> None:
         """Read the first particle frame into the cache (the server does it at start, while
-        the browser opens)."""
+        the browser opens). Not the whole run's colour range: reading every frame then would
+        slow the first draw; the page asks for it (:meth:`run_range`) once that is on screen."""
         frames = self.particle_frames()
         if frames:
-            self._cache.get(self.folder / frames[0][1])
+            _ = frames[0].mesh
 
-    def particle_frames(self) -> list[tuple[float, str]]:
-        return read_index(self.folder / "particles.pvd")
+    def _relative(self, frame) -> str:
+        return frame.path.relative_to(self.folder).as_posix()
 
-    def wall_frames(self) -> list[tuple[float, str]]:
-        return read_index(self.folder / "walls.pvd")
+    def _listed(self, series: FrameSeries) -> list:
+        """The frames a series lists whose file exists (none before the first is written)."""
+        with self._lock:
+            try:
+                frames = list(series)
+            except RunReadError:
+                return []
+        # a hand-edited index may name a file that is gone: nothing to show for it
+        return [f for f in frames if f.path.is_file()]
+
+    def particle_frames(self) -> list[ParticleFrame]:
+        return self._listed(self._particles)
+
+    def wall_frames(self) -> list[WallFrame]:
+        return self._listed(self._walls)
 
     def index(self) -> dict:
         """What the page needs to lay out its controls: frame times, fields, series columns."""
@@ -152,21 +101,44 @@ class RunFolder:
         fields = []
         if frames:
             # the first frame: the one the page shows first, so this read fills the cache
-            mesh = self._cache.get(self.folder / frames[0][1])
             fields = [{"name": name, "components": int(np.prod(np.shape(v)[1:], dtype=int))}
-                      for name, v in mesh.point_data.items()]
+                      for name, v in frames[0].mesh.point_data.items()]
         columns = self.series_columns()
-        return {"folder": str(self.folder.resolve()), "frames": [t for t, _ in frames],
-                "wall_frames": [t for t, _ in self.wall_frames()], "fields": fields,
+        return {"folder": str(self.folder.resolve()), "frames": [f.time for f in frames],
+                "wall_frames": [f.time for f in self.wall_frames()], "fields": fields,
                 "series": columns, "has_series": bool(columns)}
 
+    def _frame_range(self, frame, field: str) -> tuple[float, float] | None:
+        # the file's mtime too: a run resumed from an earlier checkpoint rewrites its frames
+        # under the same names
+        key = (field, frame.path.name, frame.step, frame.time, frame.path.stat().st_mtime_ns)
+        if key not in self._ranges:
+            data = frame.mesh.point_data
+            self._ranges[key] = _finite_range(scalar(data[field])) if field in data else None
+        return self._ranges[key]
+
+    def run_range(self, field: str) -> dict:
+        """The field's range over every particle frame listed so far (a run in progress: the
+        frames so far): ``{"field", "min", "max", "frames"}``. Each frame is read for it once
+        per field; a frame without the field or without finite values adds nothing."""
+        frames = self.particle_frames()
+        if frames and field not in frames[0].mesh.point_data:
+            raise ConfigurationError("field", field, "one of " + ", ".join(
+                frames[0].mesh.point_data))
+        found = [r for r in (self._frame_range(f, field) for f in frames) if r is not None]
+        low, high = (min(r[0] for r in found), max(r[1] for r in found)) if found else (0, 0)
+        return {"field": field, "min": float(low), "max": float(high), "frames": len(frames)}
+
     def particles(self, frame: int, field: str | None) -> tuple[dict, list[np.ndarray]]:
+        """Frame ``frame``'s positions, radii and ``field`` (vectors as magnitudes); the
+        header's ``min``/``max`` is the field's range in this frame (the whole run's comes from
+        :meth:`run_range`, ``/api/range``)."""
         frames = self.particle_frames()
         if not 0 <= frame < len(frames):
             raise ConfigurationError("frame", frame, f"a whole number in [0, {len(frames) - 1}]"
                                      if frames else "none: the run has no particle frames yet")
-        time, name = frames[frame]
-        mesh = self._cache.get(self.folder / name)
+        shown = frames[frame]
+        mesh = shown.mesh
         count = len(mesh.points)
         radius = mesh.point_data.get("radius")
         radius = np.zeros(count) if radius is None else np.asarray(radius, dtype=np.float64)
@@ -175,28 +147,27 @@ class RunFolder:
         if field not in mesh.point_data:
             raise ConfigurationError("field", field, "one of " + ", ".join(mesh.point_data))
         values = scalar(mesh.point_data[field])
-        finite = values[np.isfinite(values)]
-        low, high = (float(finite.min()), float(finite.max())) if len(finite) else (0.0, 0.0)
-        header = {"frame": frame, "time": time, "file": name, "count": count, "field": field,
-                  "min": low, "max": high}
+        low, high = self._frame_range(shown, field) or (0.0, 0.0)
+        header = {"frame": frame, "time": shown.time, "file": self._relative(shown),
+                  "count": count, "field": field, "min": low, "max": high}
         return header, [np.asarray(mesh.points, dtype=np.float32).reshape(-1),
                         radius.astype(np.float32), values.astype(np.float32)]
 
     def walls(self, time: float) -> tuple[dict, list[np.ndarray]]:
         """The wall frame nearest ``time`` (walls may be written on another schedule)."""
         frames = self.wall_frames()
-        i = nearest([t for t, _ in frames], time)
-        if i is None:
+        if not frames:
             return {"frame": None, "time": None, "triangles": 0, "vertices": 0}, []
-        wall_time, name = frames[i]
-        mesh = self._cache.get(self.folder / name)
+        with self._lock:
+            nearest = self._walls.at(time)
+        mesh = nearest.mesh
         triangles = [block.data for block in mesh.cells if block.type == "triangle"]
         # a quad (a mesh exported from CAD) as two triangles
         triangles += [block.data[:, k] for block in mesh.cells if block.type == "quad"
                       for k in ([0, 1, 2], [0, 2, 3])]
         triangles = (np.vstack(triangles) if triangles else np.zeros((0, 3))).astype(np.uint32)
-        header = {"frame": i, "time": wall_time, "file": name, "triangles": len(triangles),
-                  "vertices": len(mesh.points)}
+        header = {"frame": nearest.index, "time": nearest.time, "file": self._relative(nearest),
+                  "triangles": len(triangles), "vertices": len(mesh.points)}
         return header, [np.asarray(mesh.points, dtype=np.float32).reshape(-1),
                         triangles.reshape(-1)]
 

@@ -6,7 +6,9 @@ Routes (all GET):
 - ``/api/index``: JSON — frame times of particles and walls, point fields, series columns
   (the page polls it to follow a run in progress);
 - ``/api/particles?frame=I&field=NAME``: binary (:func:`granum.viewer.data.pack`) — positions,
-  radii and the field (vectors as magnitudes) of particle frame I;
+  radii and the field (vectors as magnitudes) of particle frame I, with its range in frame I;
+- ``/api/range?field=NAME``: JSON — the field's range over every particle frame so far (the
+  page's default colour range, so that colours do not rescale from frame to frame);
 - ``/api/walls?time=T``: binary — vertices and triangles of the wall frame nearest time T;
 - ``/api/series``: JSON — ``series.csv`` by column, with units.
 
@@ -79,6 +81,8 @@ class Handler(BaseHTTPRequestHandler):
                     self._send(body, STATIC_TYPES[posixpath.splitext(name)[1]])
             elif url.path == "/api/index":
                 self._json(self.run.index())
+            elif url.path == "/api/range":
+                self._json(self.run.run_range(query.get("field") or "radius"))
             elif url.path == "/api/series":
                 self._json(self.run.series())
             elif url.path == "/api/particles":

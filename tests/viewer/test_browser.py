@@ -25,8 +25,10 @@ from tests.viewer.run_folder import write_run
 
 BACKGROUND = (32, 34, 38)  # the page's clear colour, viewer.js BACKGROUND
 WIDTH, HEIGHT = 900, 600
-STATUS = ("(s => s.state === 'ready' || s.state === 'error' || s.state === 'empty' ? "
-          "JSON.stringify(s) : '')(document.getElementById('status').dataset)")
+# ready, and coloured over the range asked for (the whole run's arrives after the first draw)
+STATUS = ("(s => s.state === 'ready' && s.rangeOver === s.rangeWanted || s.state === 'error' "
+          "|| s.state === 'empty' ? JSON.stringify(s) : '')"
+          "(document.getElementById('status').dataset)")
 
 
 @pytest.fixture(scope="module")
@@ -137,11 +139,13 @@ def field_values(state, field):
     return {"velocity": np.linalg.norm(velocities, axis=1), "radius": radii}[field]
 
 
-@pytest.mark.parametrize(("frame", "field"), [(0, "velocity"), (2, "radius")])
+@pytest.mark.parametrize(("frame", "field", "over"), [(0, "velocity", "run"),
+                                                     (2, "velocity", "frame")])
 def test_the_page_draws_every_particle_and_wall_of_the_frame_where_they_are(browser, run,
-                                                                             frame, field):
+                                                                             frame, field,
+                                                                             over):
     folder, url, states = run
-    status = load(browser, url + f"?frame={frame}&field={field}")
+    status = load(browser, url + f"?frame={frame}&field={field}&range={over}")
     picture = image(browser)
     time_, positions, radii, velocities = states[frame]
     walls = meshio.read(folder / f"walls/walls_{10 * frame:010d}.vtu")
@@ -156,7 +160,12 @@ def test_the_page_draws_every_particle_and_wall_of_the_frame_where_they_are(brow
     centres, _ = project(positions)
     assert status["field"] == field
     speed = field_values(states[frame], field)  # the colouring field, from the state
-    low, high = speed.min(), speed.max()
+    # the colour range: over every frame of the run (the default) or over this frame
+    spanned = np.concatenate([field_values(state, field) for state in states]) \
+        if over == "run" else speed
+    low, high = spanned.min(), spanned.max()
+    assert status["rangeOver"] == over
+    assert json.loads(status["range"]) == pytest.approx([low, high], rel=1e-6)
     checked = 0
     for i, (centre, radius) in enumerate(zip(centres, radii, strict=True)):
         if crowded(project, status, states[frame], i, centre):
@@ -187,6 +196,49 @@ def test_the_page_draws_every_particle_and_wall_of_the_frame_where_they_are(brow
     assert checked >= 5
 
     check_walls(picture, status, project, walls, centres, positions, radii)
+
+
+def test_the_same_speed_has_the_same_colour_in_every_frame(browser, tmp_path):
+    """Two beans, still in place, whose speeds change between two frames: 0.1 and 0.5 m/s,
+    then 0.5 and 2.0 m/s. With the whole run's range (the default) the bean at 0.5 m/s has
+    one colour in both frames (where the bar puts 0.5 in 0.1 … 2.0); with each frame's own
+    range it would be the top colour in one frame and the bottom in the other."""
+    import granum as gr
+    from granum.io import ParticleVTK
+
+    sim = gr.Simulation(gr.Box(np.zeros(3), np.array([0.1, 0.06, 0.08])), dt=1e-4)
+    bean = sim.add_material(gr.Material("soybean", 1200, 2.6e7, 0.25))
+    sim.add_particles([[0.03, 0.03, 0.04], [0.07, 0.03, 0.04]], 0.008, bean,
+                      velocity=[[0.1, 0, 0], [0, 0, 0.5]])
+    writer = ParticleVTK(every_steps=10)
+    writer.start(sim, tmp_path)
+    writer.write(sim)
+    sim.particles.velocity[:] = [[0, 0.5, 0], [2.0, 0, 0]]
+    sim.step, sim.time = 10, 1e-3
+    writer.write(sim)
+    server, url = start(tmp_path)
+    try:
+        def colour(frame, bean, over):
+            status = load(browser, url + f"?frame={frame}&field=velocity&range={over}")
+            assert status["rangeOver"] == over and int(status["frame"]) == frame
+            (centre,), _ = projector(status)(sim.particles.position[bean])
+            picture = image(browser)
+            return picture, picture[int(centre[1]), int(centre[0])]
+
+        picture, first = colour(0, 1, "run")
+        _, second = colour(1, 0, "run")
+        expected = bar_colour(browser, picture, (0.5 - 0.1) / (2.0 - 0.1))
+        # the page and the 2D-canvas bar round differently (see the test above): 8 levels
+        assert np.abs(first - expected).max() <= 8, (first, expected)
+        assert np.abs(second - expected).max() <= 8, (second, expected)
+        # each frame's own range: the same speed at opposite ends of the bar
+        _, top = colour(0, 1, "frame")
+        _, bottom = colour(1, 0, "frame")
+        assert np.abs(top - bar_colour(browser, picture, 1.0)).max() <= 8
+        assert np.abs(bottom - bar_colour(browser, picture, 0.0)).max() <= 8
+    finally:
+        server.shutdown()
+        server.server_close()
 
 
 def check_walls(picture, status, project, walls, centres, positions, radii, sampled=200):

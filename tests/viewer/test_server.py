@@ -13,7 +13,7 @@ import pytest
 
 from granum.errors import ConfigurationError
 from granum.viewer import start
-from granum.viewer.data import RunFolder, nearest
+from granum.viewer.data import RunFolder
 from tests.viewer.run_folder import write_run
 
 
@@ -62,6 +62,38 @@ def test_a_particle_frame_arrives_as_float32_positions_radii_and_speeds(served):
     assert float(headers["X-Granum-Seconds"]) >= 0.0
 
 
+def test_the_whole_runs_colour_range_spans_every_frame_so_far(served):
+    """/api/range: the field over every frame (the page's default colour range, so the same
+    speed gets the same colour in every frame); a frame's own range comes with the frame."""
+    folder, url, states = served
+    speeds = [np.linalg.norm(velocity, axis=1) for *_, velocity in states]
+    whole = np.concatenate(speeds)
+    answer = json.loads(get(url + "api/range?field=velocity")[0])
+    # float64 in the frame files and here: equal but for the sum's rounding in the norm
+    assert answer["field"] == "velocity" and answer["frames"] == 3
+    assert answer["min"] == pytest.approx(whole.min(), rel=1e-12)
+    assert answer["max"] == pytest.approx(whole.max(), rel=1e-12)
+    for frame in range(3):
+        header = _header(url, frame)
+        assert header["min"] == pytest.approx(speeds[frame].min(), rel=1e-12)
+        assert header["max"] == pytest.approx(speeds[frame].max(), rel=1e-12)
+    # a run in progress: a fourth frame joins the range (faster beans widen it)
+    later = write_run(folder, count=7, frames=4, seed=3, spread=0.25)
+    later_whole = np.concatenate([np.linalg.norm(v, axis=1) for *_, v in later])
+    answer = json.loads(get(url + "api/range?field=velocity")[0])
+    assert answer["frames"] == 4
+    assert answer["max"] == pytest.approx(later_whole.max(), rel=1e-12)
+    with pytest.raises(urllib.error.HTTPError) as caught:
+        get(url + "api/range?field=colour")
+    assert caught.value.code == 400 and "velocity" in json.loads(caught.value.read())["error"]
+
+
+def _header(url, frame):
+    body = get(url + f"api/particles?frame={frame}&field=velocity")[0]
+    length = int(np.frombuffer(body[:4], "<u4")[0])
+    return json.loads(body[4:4 + length])
+
+
 def test_the_walls_sent_are_the_triangles_of_the_wall_frame_file(served):
     folder, url, states = served
     body, _ = get(url + f"api/walls?time={states[1][0]}")
@@ -75,28 +107,20 @@ def test_the_walls_sent_are_the_triangles_of_the_wall_frame_file(served):
     np.testing.assert_allclose(vertices.reshape(-1, 3), mesh.points, atol=1e-8)
 
 
-def test_the_wall_frame_nearest_in_time_is_chosen():
-    assert nearest([0.0, 2.0, 4.0], 2.9) == 1
-    assert nearest([0.0, 2.0, 4.0], 3.1) == 2
-    assert nearest([0.0, 2.0, 4.0], 3.0) == 1  # a tie: the earlier frame
-    assert nearest([0.0, 2.0, 4.0], -1.0) == 0
-    assert nearest([0.0, 2.0, 4.0], 9.0) == 2
-    assert nearest([], 1.0) is None
+def test_the_wall_frame_nearest_in_time_is_chosen(tmp_path):
+    from granum.io.pvd import TimeSeries, frame_name, write_mesh
 
-
-def test_a_run_in_progress_shows_its_new_frames(tmp_path):
-    server, url = start(tmp_path)  # nothing written yet
-    try:
-        index = json.loads(get(url + "api/index")[0])
-        assert index["frames"] == [] and index["fields"] == []
-        states = write_run(tmp_path, frames=2)
-        index = json.loads(get(url + "api/index")[0])
-        assert index["frames"] == [s[0] for s in states]
-        assert {f["name"] for f in index["fields"]} >= {"id", "radius", "velocity"}
-        assert index["has_series"] and "kinetic_energy" in index["series"]
-    finally:
-        server.shutdown()
-        server.server_close()
+    (tmp_path / "walls").mkdir()
+    triangle = meshio.Mesh(np.eye(3), [("triangle", [[0, 1, 2]])])
+    index = TimeSeries(tmp_path / "walls.pvd")
+    for step, time in enumerate([0.0, 2.0, 4.0]):
+        write_mesh(tmp_path / frame_name("walls", step), triangle)
+        index.add(time, step, frame_name("walls", step))
+    run = RunFolder(tmp_path)
+    frame = lambda time: run.walls(time)[0]["frame"]  # noqa: E731
+    assert [frame(2.9), frame(3.1), frame(-1.0), frame(9.0)] == [1, 2, 0, 2]
+    assert frame(3.0) == 1  # a tie: the earlier frame
+    assert RunFolder(tmp_path / "walls").walls(1.0)[0]["frame"] is None  # no wall frames
 
 
 def test_the_series_comes_by_column_with_units_from_the_sidecar(served):

@@ -19,6 +19,9 @@ const view = {
   index: null, frame: -1, field: params.get("field") || "", particles: 0, triangles: 0,
   wallFrame: null, time: 0, range: [0, 0], playing: false, loading: false, queued: null,
   camera: null, firstDrawn: false, series: null,
+  // the colour range: over the whole run so far (default) or the frame shown (?range=frame)
+  rangeOver: params.get("range") === "frame" ? "frame" : "run", rangeShown: "",
+  frameRange: [0, 0], runRange: null, rangeLoading: null,
 };
 
 function fail(message) {
@@ -232,7 +235,8 @@ function draw() {
   Object.assign(status.dataset, {
     state: "ready", frame: view.frame, time: view.time, particles: view.particles,
     triangles: view.triangles, wallFrame: view.wallFrame === null ? "" : view.wallFrame,
-    field: view.field, range: JSON.stringify(view.range),
+    field: view.field, range: JSON.stringify(view.range), rangeOver: view.rangeShown,
+    rangeWanted: view.rangeOver,
     viewProjection: JSON.stringify(m.viewProjection),
     camera: JSON.stringify({ ...view.camera, eye: m.eye, fov_degrees: FOV * 180 / Math.PI }),
     canvas: JSON.stringify([rect.left, rect.top, rect.width, rect.height]),
@@ -279,12 +283,12 @@ async function loadFrame(frame) {
       frameCamera(bounds(vertices, box));
     }
     Object.assign(view, { frame, particles: n, triangles: w.header.triangles, time: p.header.time,
-      wallFrame: w.header.frame, range: [p.header.min, p.header.max], field: p.header.field });
+      wallFrame: w.header.frame, frameRange: [p.header.min, p.header.max], field: p.header.field });
     $("slider").value = frame;
     $("time").textContent = `t = ${p.header.time.toPrecision(4)} s (frame ${frame + 1}/${view.index.frames.length})`;
-    $("cmin").textContent = p.header.min.toPrecision(3);
-    $("cmax").textContent = p.header.max.toPrecision(3);
+    showRange();
     draw();
+    if (view.rangeOver === "run" && !runRangeCurrent()) loadRunRange();
   } catch (error) {
     fail(String(error.message || error));
   } finally {
@@ -292,6 +296,45 @@ async function loadFrame(frame) {
   }
   if (view.queued !== null) { const next = view.queued; view.queued = null; loadFrame(next); }
   else if (view.playing) setTimeout(step, 60);
+}
+
+// ---- the colour range: the whole run's (default: a speed has one colour in every frame,
+// so a settling bed does not look as fast as a falling one) or the frame's own ----
+function runRangeCurrent() {
+  const r = view.runRange;
+  return r !== null && r.field === view.field && r.frames === view.index.frames.length;
+}
+
+function showRange() {
+  // the whole run's range once the server has it; until then (the first draw of a large
+  // run, a field just chosen) the frame's own, and the bar says so
+  const run = view.rangeOver === "run" && view.runRange !== null && view.runRange.field === view.field;
+  view.range = run ? [view.runRange.min, view.runRange.max] : view.frameRange;
+  view.rangeShown = run ? "run" : "frame";
+  $("cmin").textContent = view.range[0].toPrecision(3);
+  $("cmax").textContent = view.range[1].toPrecision(3);
+  const frames = run ? view.runRange.frames : 0;
+  $("crange").textContent = run ? `whole run (${frames} frame${frames === 1 ? "" : "s"})` :
+    (view.rangeOver === "run" ? "this frame (reading the run…)" : "this frame");
+}
+
+async function loadRunRange() {
+  const field = view.field, frames = view.index.frames.length;
+  if (view.rangeLoading === `${field}/${frames}`) return;
+  view.rangeLoading = `${field}/${frames}`;
+  try {
+    const reply = await fetch(`/api/range?field=${encodeURIComponent(field)}`);
+    if (!reply.ok) throw new Error((await reply.json()).error || reply.statusText);
+    const range = await reply.json();
+    if (range.field !== view.field) return; // another field was chosen meanwhile
+    view.runRange = range;
+    showRange();
+    draw();
+  } catch (error) {
+    fail(String(error.message || error));
+  } finally {
+    view.rangeLoading = null;
+  }
 }
 
 function step() {
@@ -386,6 +429,13 @@ async function start() {
   view.field = names.includes(view.field) ? view.field : (names.includes("velocity") ? "velocity" : names[0] || "");
   select.value = view.field;
   select.onchange = () => { view.field = select.value; loadFrame(view.frame); };
+  $("range").value = view.rangeOver;
+  $("range").onchange = () => {
+    view.rangeOver = $("range").value;
+    showRange();
+    draw();
+    if (view.rangeOver === "run" && !runRangeCurrent()) loadRunRange();
+  };
   $("slider").max = Math.max(view.index.frames.length - 1, 0);
   $("slider").oninput = () => loadFrame(Number($("slider").value));
   $("play").onclick = () => setPlaying(!view.playing);
