@@ -215,7 +215,7 @@ class Runner:
     def _copy_case(self, directory: Path) -> None:
         """``case.yaml``: the case as the run sees it, for :func:`granum.open_run` (not over
         the user's own case file when it is run from inside its output folder)."""
-        copy = directory / "case.yaml"
+        copy = directory / run_folder.CASE_COPY
         if (self.case_path and copy.exists() and Path(self.case_path).exists()
                 and copy.samefile(self.case_path)):
             return
@@ -253,7 +253,7 @@ class Runner:
             resume = False
         elif not resume:
             if self.overwrite:
-                run_folder.remove_earlier_run(self.directory)
+                run_folder.remove_earlier_run(self.directory, self.case_path)
             else:
                 run_folder.refuse_occupied(self.directory, self.case_path)
         directory = atomic.prepare_folder(self.directory)

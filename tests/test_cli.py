@@ -189,7 +189,8 @@ def test_runner_refuses_an_occupied_folder_before_running(tmp_path):
     sim = gr.Simulation.from_case(case)
     with pytest.raises(OccupiedFolderError, match=r"--resume[\s\S]*overwrite=True") as caught:
         gr.Runner(sim, tmp_path, progress=None).run()
-    assert sorted(p.name for p in caught.value.files) == ["checkpoint.h5", "summary.json"]
+    assert sorted(p.name for p in caught.value.files) == ["case.yaml", "checkpoint.h5",
+                                                          "summary.json"]
     assert sim.step == 0  # refused before anything ran
     summary = gr.Runner(sim, tmp_path, progress=None, overwrite=True).run()
     assert summary["final"]["step"] == 20

@@ -1,11 +1,13 @@
 """What in an output folder belongs to a granum run, so that a new run never silently replaces
 an earlier one (its checkpoint above all) and ``--overwrite`` deletes only granum's own files.
 
-A run's files have fixed names: ``summary.json``, ``checkpoint.h5``, ``series.csv`` (with
-``series.meta.json``), and for
-each frame writer ``<prefix>.pvd`` with its frames ``<prefix>/<prefix>_<10-digit step>.vtu``
-(:func:`granum.io.pvd.frame_name`). Anything else in the folder — a user's notes, a copy of the
-case, their own post-processing — is not granum's and is never counted nor removed.
+A run's files have fixed names: ``summary.json``, ``checkpoint.h5``, ``case.yaml`` (the copy
+of the case the Runner writes when the run starts), ``series.csv`` (with ``series.meta.json``),
+and for each frame writer ``<prefix>.pvd`` with its frames
+``<prefix>/<prefix>_<10-digit step>.vtu`` (:func:`granum.io.pvd.frame_name`). Anything else in
+the folder — a user's notes, their own post-processing, and the case file being run when it
+lies in the folder as ``case.yaml`` (the Runner then writes no copy over it) — is not granum's
+and is never counted nor removed.
 """
 
 from __future__ import annotations
@@ -16,6 +18,8 @@ from pathlib import Path
 from ..errors import GranumError
 
 SUMMARY = "summary.json"
+#: the copy of the case a run writes beside its outputs (read back by granum.open_run)
+CASE_COPY = "case.yaml"
 
 
 class OccupiedFolderError(GranumError):
@@ -33,7 +37,7 @@ def _names() -> tuple[list[str], list[str]]:
     from .checkpoint import FILE_NAME
     from .frames import FrameSeriesWriter
 
-    names = [SUMMARY, FILE_NAME]
+    names = [SUMMARY, FILE_NAME, CASE_COPY]
     prefixes = []
     for writer in WRITERS.values():
         if issubclass(writer, FrameSeriesWriter):
@@ -45,13 +49,24 @@ def _names() -> tuple[list[str], list[str]]:
     return names, prefixes
 
 
-def earlier_run_files(folder) -> list[Path]:
-    """The files a granum run wrote in ``folder`` (sorted; empty if none or no folder)."""
+def _is_case(path: Path, case) -> bool:
+    """Whether ``path`` is the case file being run (then the user's, not a copy)."""
+    try:
+        return case is not None and Path(case).is_file() and path.samefile(case)
+    except OSError:
+        return False
+
+
+def earlier_run_files(folder, case=None) -> list[Path]:
+    """The files a granum run wrote in ``folder`` (sorted; empty if none or no folder);
+    ``case``: the case file about to be run, never counted even when it is the folder's
+    ``case.yaml``."""
     folder = Path(folder)
     if not folder.is_dir():
         return []
     names, prefixes = _names()
-    found = [folder / name for name in names if (folder / name).is_file()]
+    found = [folder / name for name in names
+             if (folder / name).is_file() and not _is_case(folder / name, case)]
     for prefix in prefixes:
         frame = re.compile(rf"{re.escape(prefix)}_\d{{10}}\.vtu")
         frames = folder / prefix
@@ -61,13 +76,13 @@ def earlier_run_files(folder) -> list[Path]:
     return sorted(found)
 
 
-def remove_earlier_run(folder) -> list[Path]:
+def remove_earlier_run(folder, case=None) -> list[Path]:
     """Delete :func:`earlier_run_files` (and the frame folders they leave empty); returns the
-    files removed. Other files and folders are left alone."""
+    files removed. Other files and folders, and the case file ``case``, are left alone."""
     from .atomic import explain
 
     folder = Path(folder)
-    files = earlier_run_files(folder)
+    files = earlier_run_files(folder, case)
     path = folder
     try:
         for path in files:
@@ -84,8 +99,8 @@ def remove_earlier_run(folder) -> list[Path]:
 
 def refuse_occupied(folder, case: str | None = None) -> None:
     """Raise :class:`OccupiedFolderError` if ``folder`` holds an earlier run's files, saying
-    how to resume it, to overwrite it or to run elsewhere."""
-    files = earlier_run_files(folder)
+    how to resume it, to overwrite it or to run elsewhere (``case``: the case file's path)."""
+    files = earlier_run_files(folder, case)
     if not files:
         return
     folder = Path(folder)

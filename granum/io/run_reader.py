@@ -33,7 +33,7 @@ from .frame_reader import ContactFrame, FrameSeries, ParticleFrame, RunReadError
 
 SERIES = "series.csv"
 SERIES_META = "series.meta.json"
-CASE_COPY = "case.yaml"
+CASE_COPY = run_folder.CASE_COPY
 
 #: a wall's load columns in series.csv: ``<label>_force_x`` … ``<label>_torque_z``
 WALL_COLUMN = re.compile(r"^(?P<label>.+)_(?P<kind>force|torque)_(?P<axis>[xyz])$")
