@@ -64,3 +64,17 @@ def granum(*args, timeout=300, **kwargs) -> subprocess.CompletedProcess:
     """Run the ``granum`` command in a new process (the installed entry point's module)."""
     return subprocess.run([sys.executable, "-m", "granum.cli", *map(str, args)],
                           capture_output=True, text=True, timeout=timeout, cwd=ROOT, **kwargs)
+
+
+def glass_bead_box(seed: int, upper=(0.04, 0.04, 0.08)):
+    """A closed box from the origin to ``upper`` (m) of glass walls (2500 kg/m³, E = 10 MPa:
+    soft, so a 1e-5 s step resolves the contacts), one thread: ``(simulation, glass)``, for
+    the factory-fed tests to add their factories and outlets to."""
+    import granum as gr
+
+    domain = ((0, 0, 0), tuple(upper))
+    sim = gr.Simulation(domain=gr.Box(*domain), dt=1e-5, threads=1, seed=seed)
+    glass = sim.add_material(gr.Material("glass", 2500.0, 1e7, 0.3))
+    sim.set_default_interaction(restitution=0.5, friction=0.5)
+    sim.add_walls(gr.box_walls(*domain, glass))
+    return sim, glass

@@ -12,7 +12,7 @@ from granum.cli import main
 from granum.insertion import BoxRegion, Factory
 from granum.run_estimate import CountEstimate, mean_particle_mass
 from granum.timestep import rayleigh_time_step
-from tests.case_helpers import ROOT, small_case
+from tests.case_helpers import ROOT, glass_bead_box, small_case
 
 HOPPER = str(ROOT / "examples" / "hopper_discharge.yaml")
 
@@ -77,11 +77,7 @@ def test_mean_particle_mass_of_a_uniform_size_distribution():
 
 
 def test_count_estimate_of_a_mass_rate_factory_matches_a_run():
-    domain = ((0, 0, 0), (0.04, 0.04, 0.08))
-    sim = gr.Simulation(domain=gr.Box(*domain), dt=1e-5, threads=1, seed=2)
-    glass = sim.add_material(gr.Material("glass", 2500.0, 1e7, 0.3))
-    sim.set_default_interaction(restitution=0.5, friction=0.5)
-    sim.add_walls(gr.box_walls(*domain, glass))
+    sim, glass = glass_bead_box(seed=2)
     factory = sim.add_factory(Factory(BoxRegion((0.005, 0.005, 0.04), (0.035, 0.035, 0.075)),
                                       glass, gr.Uniform(0.8e-3, 1e-3), mass_rate=0.01,
                                       interval=0.005, velocity=(0, 0, -0.5)))

@@ -16,6 +16,7 @@ import pytest
 
 import granum as gr
 from granum.insertion import BoxRegion, Factory, Outlet
+from tests.case_helpers import glass_bead_box
 
 R = 1e-3
 RATE = 4000.0  # particles/s
@@ -27,11 +28,7 @@ BEAD = 2500.0 * 4.0 / 3.0 * math.pi * R ** 3  # kg
 @pytest.fixture(scope="module")
 def run(tmp_path_factory):
     out = tmp_path_factory.mktemp("totals")
-    domain = ((0, 0, 0), (0.04, 0.04, 0.08))
-    sim = gr.Simulation(domain=gr.Box(*domain), dt=1e-5, threads=1, seed=3)
-    glass = sim.add_material(gr.Material("glass", 2500.0, 1e7, 0.3))
-    sim.set_default_interaction(restitution=0.5, friction=0.5)
-    sim.add_walls(gr.box_walls(*domain, glass))
+    sim, glass = glass_bead_box(seed=3)
     factory = sim.add_factory(Factory(BoxRegion((0.005, 0.005, 0.05), (0.035, 0.035, 0.075)),
                                       glass, R, rate=RATE, interval=INTERVAL, start=START,
                                       stop=STOP, velocity=(0, 0, -1.0)))
