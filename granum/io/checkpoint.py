@@ -37,6 +37,7 @@ fsync, rename): the previous checkpoint stays until the new one is complete.
 from __future__ import annotations
 
 import hashlib
+import io
 import json
 import warnings
 from pathlib import Path
@@ -138,39 +139,43 @@ def save(simulation, path, case_hash: str = "", case_text: str = "") -> Path:
     path = Path(path)
     snapshot = simulation._snapshot()
     machines = machine_state(simulation)
-    with atomic.atomic_path(path) as temporary:
-        with h5py.File(temporary, "w") as handle:
-            attrs = handle.attrs
-            attrs["format"] = FORMAT
-            attrs["format_version"] = FORMAT_VERSION
-            for key, value in _versions().items():
-                attrs[key] = value
-            attrs["case_hash"] = case_hash
-            attrs["case_yaml"] = case_text
-            attrs["time"] = float(snapshot["time"])
-            attrs["step"] = int(snapshot["step"])
-            attrs["leapfrog_started"] = bool(snapshot["leapfrog_started"])
-            attrs["fills"] = int(snapshot["fills"])
-            attrs["next_id"] = int(snapshot["next_id"])
-            attrs["threads"] = int(snapshot["threads"])
-            attrs["dt"] = float(snapshot["dt"])
-            attrs["stats"] = json.dumps(snapshot["stats"])
-            particles = handle.create_group("particles")
-            for name, values in snapshot["particles"].items():
-                _dataset(particles, name, values)
-            engine = handle.create_group("engine")
-            for name, value in snapshot["engine"].items():
-                if isinstance(value, (bool, int, float, np.integer, np.floating)):
-                    engine.attrs[name] = value
-                elif isinstance(value, (tuple, list)):
-                    group = engine.create_group(name)
-                    group.attrs["items"] = len(value)
-                    for index, item in enumerate(value):
-                        _dataset(group, str(index), item)
-                else:
-                    _dataset(engine, name, value)
-            _write_tree(handle.create_group("machines"), machines)
-            attrs[ATTRIBUTES_CHECKSUM] = attributes_digest(handle)
+    # The file is built in memory and written to disk as plain bytes: a disk that fills up
+    # then fails a Python write, not HDF5's own, which leaves the library's state broken (a
+    # later HDF5 call in the same process crashed in libhdf5 after such a failure).
+    buffer = io.BytesIO()
+    with h5py.File(buffer, "w") as handle:
+        attrs = handle.attrs
+        attrs["format"] = FORMAT
+        attrs["format_version"] = FORMAT_VERSION
+        for key, value in _versions().items():
+            attrs[key] = value
+        attrs["case_hash"] = case_hash
+        attrs["case_yaml"] = case_text
+        attrs["time"] = float(snapshot["time"])
+        attrs["step"] = int(snapshot["step"])
+        attrs["leapfrog_started"] = bool(snapshot["leapfrog_started"])
+        attrs["fills"] = int(snapshot["fills"])
+        attrs["next_id"] = int(snapshot["next_id"])
+        attrs["threads"] = int(snapshot["threads"])
+        attrs["dt"] = float(snapshot["dt"])
+        attrs["stats"] = json.dumps(snapshot["stats"])
+        particles = handle.create_group("particles")
+        for name, values in snapshot["particles"].items():
+            _dataset(particles, name, values)
+        engine = handle.create_group("engine")
+        for name, value in snapshot["engine"].items():
+            if isinstance(value, (bool, int, float, np.integer, np.floating)):
+                engine.attrs[name] = value
+            elif isinstance(value, (tuple, list)):
+                group = engine.create_group(name)
+                group.attrs["items"] = len(value)
+                for index, item in enumerate(value):
+                    _dataset(group, str(index), item)
+            else:
+                _dataset(engine, name, value)
+        _write_tree(handle.create_group("machines"), machines)
+        attrs[ATTRIBUTES_CHECKSUM] = attributes_digest(handle)
+    atomic.write_bytes(path, buffer.getbuffer())
     return path
 
 

@@ -94,8 +94,9 @@ class SeriesCSV(Writer):
         continued from there (resumed, or extended) must give the next row the rates an
         uninterrupted run gives it."""
         step = self.columns.index("step")
+        between = self._steps_between_rows(simulation)
         for row in reversed(self.rows):
-            if int(row[step]) % self._steps_between_rows(simulation) == 0 and int(row[step]) < before:
+            if int(row[step]) % between == 0 and int(row[step]) < before:
                 return {c: float(v) for c, v in zip(self.columns, row, strict=True)}
         return None
 

@@ -99,3 +99,9 @@ def test_a_really_full_disk(tmp_path):
         from tests.io.test_kill import assert_final_files_readable
 
         assert_final_files_readable(out)
+    # HDF5 is never handed the full disk (the checkpoint is built in memory), so the library
+    # still works in this process: before, a later checkpoint here crashed inside libhdf5
+    from granum.io import checkpoint
+
+    checkpoint.save(sim, tmp_path / "after.h5")
+    assert checkpoint.load(tmp_path / "after.h5")["step"] == sim.step
