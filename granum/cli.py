@@ -193,6 +193,14 @@ def _particle_frame_bytes(sim, folder: Path) -> tuple[float, float]:
     return float(sizes[0]), (sizes[1] - sizes[0]) / 1000.0
 
 
+# A contact frame's cell (vtk_contacts): normal and overlap, tangential, total force and normal
+# vectors, the two ids, wall and two material ids as float64/int64 (16 numbers, 128 bytes) plus
+# its connectivity, offset and type (25 bytes); a dense bed holds about 3.5 contacts per particle
+# (half of a coordination number near 7), and each particle adds its point (24 bytes).
+CONTACT_CELL_BYTES = 153
+CONTACTS_PER_PARTICLE = 3.5
+
+
 def output_estimate(sim, steps: int, dt: float, count=None) -> list[tuple[str, int, float]]:
     """``(writer, files, bytes)`` per writer; particle and wall frames are measured by writing
     frames to a temporary folder (particle frames sized for the count at each frame's time,
@@ -219,7 +227,9 @@ def output_estimate(sim, steps: int, dt: float, count=None) -> list[tuple[str, i
                 size = sum(p.stat().st_size for p in Path(probe.directory).rglob("*.vtu"))
                 out.append((writer.type, frames, frames * size))
             elif isinstance(writer, ContactVTK):
-                out.append((writer.type, frames, float(np.sum(counts * (3.5 * 40 + 24)))))
+                out.append((writer.type, frames,
+                            float(np.sum(counts * (CONTACTS_PER_PARTICLE * CONTACT_CELL_BYTES
+                                                   + 24)))))
             elif isinstance(writer, SeriesCSV):
                 columns = (8 + 6 * len(sim.walls) + 4 * len(sim._factories)
                            + 3 * len(sim._outlets))

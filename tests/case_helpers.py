@@ -78,3 +78,12 @@ def glass_bead_box(seed: int, upper=(0.04, 0.04, 0.08)):
     sim.set_default_interaction(restitution=0.5, friction=0.5)
     sim.add_walls(gr.box_walls(*domain, glass))
     return sim, glass
+
+
+def finished_small_run(folder: Path, steps: int = 600):
+    """The small case run through the Runner into ``folder``: (simulation, folder, summary)."""
+    import granum as gr
+
+    sim = gr.Simulation.from_case(small_case(run={"steps": steps}))
+    summary = gr.Runner(sim, folder, progress=None).run()
+    return sim, folder, summary

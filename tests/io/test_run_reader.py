@@ -12,15 +12,12 @@ from granum.case import case_hash
 from granum.io.frame_reader import RunReadError
 from granum.io.vtk_contacts import contact_pairs
 from tests.analysis.synthetic import FrameWriter
-from tests.case_helpers import small_case
+from tests.case_helpers import finished_small_run, small_case
 
 
 @pytest.fixture(scope="module")
 def finished(tmp_path_factory):
-    out = tmp_path_factory.mktemp("run")
-    sim = gr.Simulation.from_case(small_case(run={"steps": 600}))
-    summary = gr.Runner(sim, out, progress=None).run()
-    return sim, out, summary
+    return finished_small_run(tmp_path_factory.mktemp("run"))
 
 
 def test_particle_frames_are_the_simulation_arrays(finished):

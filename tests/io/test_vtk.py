@@ -10,15 +10,12 @@ import pytest
 import granum as gr
 from granum.io.vtk_contacts import contact_pairs, normal_forces
 from granum.io.vtk_walls import cylinder_surface, plane_polygon
-from tests.case_helpers import small_case
+from tests.case_helpers import finished_small_run, small_case
 
 
 @pytest.fixture(scope="module")
 def run(tmp_path_factory):
-    out = tmp_path_factory.mktemp("vtk")
-    sim = gr.Simulation.from_case(small_case(run={"steps": 600}))
-    summary = gr.Runner(sim, out, progress=None).run()
-    return sim, out, summary
+    return finished_small_run(tmp_path_factory.mktemp("vtk"))
 
 
 def test_particle_frames_hold_every_field_and_the_pvd_lists_them(run):
