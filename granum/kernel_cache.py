@@ -29,9 +29,14 @@ MEMORY_FILE = "compile_seconds.json"
 
 def kernel_cached(module) -> bool:
     """Whether the generated kernel ``module``'s stepping function has machine code cached."""
-    path = Path(module.__file__)
-    cache = path.parent / "__pycache__"
-    return any(cache.glob(f"{path.stem}.advance-*.nbi"))
+    # Numba's own cache object knows where the index lives: beside the module, or under
+    # $NUMBA_CACHE_DIR when that is set (a glob of __pycache__ missed the latter and announced
+    # a compile on every run)
+    try:
+        return Path(module.advance._cache._cache_file._index_path).exists()
+    except AttributeError:  # another Numba layout: look beside the module
+        path = Path(module.__file__)
+        return any((path.parent / "__pycache__").glob(f"{path.stem}.advance-*.nbi"))
 
 
 def usual_seconds(folder: Path | None = None) -> tuple[float, str]:

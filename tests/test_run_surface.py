@@ -25,6 +25,26 @@ def test_a_kernel_without_cached_machine_code_is_not_cached(tmp_path):
     assert kernel_cache.kernel_cached(module)
 
 
+def test_machine_code_kept_under_numba_cache_dir_counts_as_cached(tmp_path, monkeypatch):
+    """With $NUMBA_CACHE_DIR set Numba keeps the index there, not beside the module: a run
+    must not announce a compile it will not do."""
+    import importlib.util
+
+    import numba
+
+    monkeypatch.setattr(numba.config, "CACHE_DIR", str(tmp_path / "numba"))
+    source = tmp_path / "granum_kernel_elsewhere.py"
+    source.write_text("import numba\n\n\n@numba.njit(cache=True)\ndef advance(x):\n"
+                      "    return x + 1\n")
+    spec = importlib.util.spec_from_file_location("granum_kernel_elsewhere", source)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    assert not kernel_cache.kernel_cached(module)
+    assert module.advance(1) == 2  # compiles and saves the machine code
+    assert kernel_cache.kernel_cached(module)
+    assert not (tmp_path / "__pycache__").exists()  # it is not beside the module
+
+
 def test_the_kernels_in_use_are_cached_after_a_run():
     sim = gr.Simulation.from_case(small_case(run={"steps": 2}))
     sim.run(steps=2)
