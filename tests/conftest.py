@@ -36,3 +36,23 @@ def bed_factory(glass):
 def pair_distances(position):
     diff = position[:, None, :] - position[None, :, :]
     return np.sqrt((diff ** 2).sum(-1))
+
+
+# Order of the test files, for the two-worker run (`make test`: pytest -n 2 --dist loadfile).
+# Most of a cold run is compiling kernels, one per combination of contact models, and the
+# kernel of every rolling, adhesion and cohesion law (tests/validation/laws_kernel.py, seven
+# models) alone takes about five minutes cold. Its first user starts first, so one worker
+# compiles it while the other goes through the rest; its other users come last, when it is on
+# disk (dealt out early, they would compile it a second time on the other worker at once).
+# Measured on the 2-core machine, cold: 12.5 min in collection order (with a README run that
+# needed its own kernel, since removed).
+COMPILES_LONGEST = "tests/validation/test_adhesion.py"
+SHARES_ITS_KERNEL = ("tests/validation/test_bulk_sanity.py", "tests/validation/test_rolling.py")
+
+
+def pytest_collection_modifyitems(session, config, items):
+    def rank(item):
+        path = item.nodeid.split("::", 1)[0]
+        return 0 if path == COMPILES_LONGEST else 2 if path in SHARES_ITS_KERNEL else 1
+
+    items.sort(key=rank)  # stable: the order within each rank is pytest's
