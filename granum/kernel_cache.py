@@ -57,6 +57,14 @@ def remember(seconds: float, laws: str, folder: Path | None = None) -> None:
         pass
 
 
+def kernels_ready(simulation, seconds: float, stream) -> None:
+    """After a compile the notice announced: keep its duration for the next notice and say
+    the kernels are ready (granum run and ``Simulation.run(progress=...)`` alike)."""
+    remember(seconds, laws(simulation))
+    stream.write(f"granum: kernels ready ({seconds:.0f} s)\n")
+    stream.flush()
+
+
 def _folder(folder):
     if folder is not None:
         return Path(folder)

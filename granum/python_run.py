@@ -27,13 +27,6 @@ DEFAULT_FRAMES = 50
 DEFAULT_ROWS = 200
 
 
-def _steps_of(simulation, steps, until) -> int:
-    simulation._check_run_arguments(steps, until)
-    if until is None:
-        return int(steps)
-    return max(int(round((float(until) - simulation.time) / simulation.dt)), 0)
-
-
 def _mode(progress):
     if progress is True:
         return "auto"
@@ -69,7 +62,8 @@ def run(simulation, steps=None, until=None, out=None, progress=None, stream=None
 
     stream = sys.stderr if stream is None else stream
     mode = _mode(progress)
-    count = _steps_of(simulation, steps, until)
+    simulation._check_run_arguments(steps, until)
+    count = simulation._target_steps(steps, until)
     target = simulation.step + count
     if out is None:
         notice = None if simulation._prepared else kernel_cache.compile_notice(simulation)
@@ -80,7 +74,7 @@ def run(simulation, steps=None, until=None, out=None, progress=None, stream=None
         if simulation.step < target:  # compiles the stepping kernel too (granum.runner)
             simulation.run(steps=1)
         if notice:
-            stream.write(f"granum: kernels ready ({time.perf_counter() - started:.0f} s)\n")
+            kernel_cache.kernels_ready(simulation, time.perf_counter() - started, stream)
         display = Progress(stream, target, simulation._time_at(target), mode)
         display.update(simulation)
         chunk = chunk_steps(len(simulation.particles))

@@ -327,9 +327,7 @@ class Runner:
                 sim._warm_up_seconds = getattr(sim, "_warm_up_seconds", 0.0) + warm_up
                 write_due()
             if notice:
-                kernel_cache.remember(kernel_seconds, kernel_cache.laws(sim))
-                self.stream.write(f"granum: kernels ready ({kernel_seconds:.0f} s)\n")
-                self.stream.flush()
+                kernel_cache.kernels_ready(sim, kernel_seconds, self.stream)
             self.kernel_seconds = kernel_seconds
             chunk = chunk_steps(len(sim.particles))
             progress.update(sim)

@@ -717,7 +717,9 @@ class Simulation:
 
     def _target_steps(self, steps, until) -> int:
         if until is not None:
-            return max(int(round((float(until) - self.time) / self._dt)), 0)
+            # before the run is set up, the step it will take (what _set_up makes _dt)
+            dt = self._dt if self._prepared else self.dt
+            return max(int(round((float(until) - self.time) / dt)), 0)
         return int(steps)
 
     def _check_wall_speed(self, last_step: int) -> None:
