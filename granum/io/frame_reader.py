@@ -19,7 +19,7 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import GranumError
-from .pvd import frame_step
+from .pvd import read_entries
 
 
 class RunReadError(GranumError, FileNotFoundError):
@@ -266,14 +266,7 @@ class FrameSeries:
                                "written its first frame yet") from None
         stamp = (stat.st_mtime_ns, stat.st_size, stat.st_ino)
         if stamp != self._stamp:
-            root = ElementTree.parse(self.index_path).getroot()
-            entries = []
-            for entry in root.iter("DataSet"):
-                name = entry.get("file")
-                step = frame_step(name)
-                if step is not None:
-                    entries.append((float(entry.get("timestep")), step, name))
-            entries.sort(key=lambda e: e[1])
+            entries = sorted(read_entries(self.index_path), key=lambda e: e[1])
             self._entries, self._stamp = entries, stamp
             self._frames.clear()  # a resumed run rewrites frames under the same names
         return self._entries

@@ -13,6 +13,17 @@ from pathlib import Path
 from . import atomic
 
 
+def read_entries(path) -> list[tuple[float, int, str]]:
+    """``(time, step, relative file name)`` of each frame an index lists, in its order (entries
+    whose file is not a granum frame name are skipped)."""
+    entries = []
+    for entry in ElementTree.parse(path).getroot().iter("DataSet"):
+        step = frame_step(entry.get("file"))
+        if step is not None:
+            entries.append((float(entry.get("timestep")), step, entry.get("file")))
+    return entries
+
+
 class TimeSeries:
     """The frames of one series: ``(time, step, relative file name)``."""
 
@@ -25,11 +36,7 @@ class TimeSeries:
         self.frames = []
         if keep_until_step is None or not self.path.exists():
             return
-        root = ElementTree.parse(self.path).getroot()
-        for entry in root.iter("DataSet"):
-            step = frame_step(entry.get("file"))
-            if step is not None and step <= keep_until_step:
-                self.frames.append((float(entry.get("timestep")), step, entry.get("file")))
+        self.frames = [f for f in read_entries(self.path) if f[1] <= keep_until_step]
 
     def add(self, time: float, step: int, file: str) -> None:
         self.frames = [f for f in self.frames if f[1] != step]
