@@ -30,25 +30,17 @@ def mean_particle_mass(factory, density: float) -> float:
 
 
 def factory_count(factory, mean_mass: float, time: float) -> float:
-    """Particles ``factory`` has inserted by ``time`` (s) on its schedule."""
+    """Particles ``factory`` has inserted by ``time`` (s) on its schedule: what it has due
+    (:meth:`Factory.due`) at its last insertion time ≤ ``time``, a mass counted in mean
+    particles."""
     if time < factory.start:
         return 0.0
     last = factory.start + math.floor((time - factory.start) / factory.interval + 1e-9) * \
         factory.interval
-    end = last if factory.stop is None else min(last, factory.stop)
-    elapsed = max(0.0, end - factory.start)
-    if factory.rate is not None:
-        count = math.floor(factory.rate * elapsed + 1e-9)
-    else:
-        mass = factory.mass_rate * elapsed
-        if factory.total_mass is not None:
-            mass = min(mass, factory.total_mass)
-        count = mass / mean_mass
-    if factory.total is not None:
-        count = min(count, factory.total)
-    if factory.total_mass is not None:
-        count = min(count, factory.total_mass / mean_mass)
-    return float(count)
+    count, mass = factory.due(last)
+    if math.isfinite(count):
+        count = math.floor(count + 1e-9)  # a rate inserts whole particles
+    return float(min(count, mass / mean_mass))
 
 
 def factory_end(factory, mean_mass: float) -> float | None:

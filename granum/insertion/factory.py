@@ -166,8 +166,9 @@ class Factory:
         return rayleigh_time_step(self.size.smallest, m.density, m.shear_modulus,
                                   m.poisson_ratio)
 
-    def _target(self, time: float) -> tuple[float, float]:
-        """Particles and mass that should be in by ``time``."""
+    def due(self, time: float) -> tuple[float, float]:
+        """Particles and mass that should be in by ``time`` (s), by the schedule and totals
+        (``inf`` where neither bounds one of them)."""
         end = time if self.stop is None else min(time, self.stop)
         elapsed = max(0.0, end - self.start)
         count = math.inf if self.rate is None else self.rate * elapsed
@@ -180,7 +181,7 @@ class Factory:
 
     def _draw(self, time: float) -> np.ndarray:
         """Radii of the particles due by ``time`` (the pending carry-over first)."""
-        count, mass = self._target(time)
+        count, mass = self.due(time)
         volume = 4.0 / 3.0 * math.pi
         radii = list(self._pending)
         total_mass = self.inserted_mass + float(np.sum(self._density * volume *
@@ -245,7 +246,7 @@ class Factory:
         return placed
 
     def done(self, time: float) -> bool:
-        count, mass = self._target(math.inf)
+        count, mass = self.due(math.inf)
         return ((self.stop is not None and time > self.stop + self.interval)
                 or self.inserted >= count or self.inserted_mass >= mass * (1 - 1e-12))
 
