@@ -2007,7 +2007,7 @@ def _mesh_source_to_case(source) -> dict:
     if "file" in source:
         return {"file": source["file"]} if source["scale"] == 1.0 else dict(source)
     arguments = dict(source)
-    name = arguments.pop("part", None) or arguments.pop("type")
+    name = arguments.pop("type")
     return {"type": name, **_given_to_case(PARTS[name], arguments)}
 
 

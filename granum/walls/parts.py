@@ -8,7 +8,7 @@ central orifice), ``drum`` (a closed cylinder) and ``chute`` (an inclined channe
 Curved parts take ``segments`` around the circumference; the triangle size should be a few
 particle diameters or less for curved surfaces to look round to the particles.
 
-Each mesh keeps its ``source`` (``{"part": name, **arguments as given}``), which case files
+Each mesh keeps its ``source`` (``{"type": name, **arguments as given}``), which case files
 write back (``walls[].mesh``); :data:`PARTS` lists the generators by name.
 """
 
@@ -33,7 +33,7 @@ def _part(function):
     @functools.wraps(function)
     def generator(*args, **kwargs):
         mesh = function(*args, **kwargs)
-        mesh.source = {"part": function.__name__, **given_arguments(function, args, kwargs)}
+        mesh.source = {"type": function.__name__, **given_arguments(function, args, kwargs)}
         return mesh
 
     PARTS[function.__name__] = generator
