@@ -225,7 +225,7 @@ def late_particles(row_start, neighbors, chunk_rows):
     return late, np.flatnonzero(late)
 
 
-@njit(parallel=True, cache=True)
+@njit(cache=True)  # serial: a set-up check, run once per insertion
 def overlaps_above(position, radius, row_start, neighbors, tolerance):
     """Index pairs (i, j) whose overlap exceeds ``tolerance`` × the smaller radius."""
     n = row_start.shape[0] - 1
@@ -301,7 +301,7 @@ def carry_wall_history(old_of_new, old_row_start, old_walls, old_history, row_st
                     break
 
 
-@njit(parallel=True, cache=True)
+@njit(cache=True)  # serial: a set-up check, run once per insertion
 def wall_overlaps_above(position, radius, row_start, walls, wall_kind, wall_geometry,
                         tolerance):
     """Per particle, the largest overlap with a listed analytic wall when it exceeds

@@ -58,6 +58,8 @@ both the contact velocity and the torque, walls included).
 
 import math
 
+import numpy as np
+
 from numba import njit, prange
 
 from granum.kernels.codes import (
@@ -102,7 +104,7 @@ def _release(history, touching, k):
             history[k, h] = 0.0
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, forceinline=True, error_model="numpy", fastmath={"contract"})
 def _wall_contact_load(i, w, mat_i, mat_w, overlap, nx, ny, nz, px, py, pz, ri, mi, dt,
                        velocity, angular_velocity, pair_props, wall_motion, history, k, wbuf):
     """Contact of particle i with wall w (analytic or a mesh triangle) at contact point p with
@@ -337,8 +339,8 @@ def _pair_forces(dt, fuse, start, integrator, gravity, pair_props, particles, pa
                 tiz += tz
             if has_mesh and _near_mesh(i, mesh_start, mesh_contact_tri):
                 mfx, mfy, mfz, mtx, mty, mtz, touched, no_room = _mesh_forces(
-                    i, c, dt, xi, yi, zi, ri, mi, mat_i, velocity, angular_velocity, pair_props,
-                    wall_motion, wall_material, mesh_arrays, wbuf, has_reach)
+                    i, np.int64(c), dt, xi, yi, zi, ri, mi, mat_i, velocity, angular_velocity,
+                    pair_props, wall_motion, wall_material, mesh_arrays, wbuf, has_reach)
                 fix += mfx
                 fiy += mfy
                 fiz += mfz
@@ -396,7 +398,7 @@ def _near_mesh(i, list_start, contact_tri):
     return list_start[i + 1] > list_start[i] or contact_tri[i, 0] >= 0
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, error_model="numpy", fastmath={"contract"})
 def _mesh_forces(i, c, dt, xi, yi, zi, ri, mi, mat_i, velocity, angular_velocity, pair_props,
                  wall_motion, wall_material, mesh, wbuf, has_reach):
     """Contacts of particle i with the triangles of mesh walls (granum.kernels.mesh: one

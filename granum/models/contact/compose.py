@@ -124,7 +124,7 @@ def generate_source(models: list[ContactModel], layout: Layout) -> str:
         *sorted(imports.values()),
         "",
         "",
-        '@njit(cache=True, inline="always")',
+        '@njit(cache=True, forceinline=True, error_model="numpy", fastmath={"contract"})',
         "def contact_force(props, mi, mj, history, k, overlap, nx, ny, nz, vx, vy, vz, wx, wy, wz,",
         "                  radius_eff, mass_eff, dt):",
         "    overlap_rate = vx * nx + vy * ny + vz * nz",
