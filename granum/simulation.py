@@ -37,7 +37,7 @@ from .kernels import bundles, codes, neighbor
 from .kernels.stepper import allocate_buffers
 from .materials import Interaction, Material, PairInput
 from .models.contact import ContactModel, HertzMindlin
-from .models.contact.compose import compile_models
+from .models.contact.compose import Features, compile_models
 from .passes import ExternalLoads
 from .recording import records
 from .state import ParticleState
@@ -752,7 +752,9 @@ class Simulation:
                         index_of[id(model)] = len(models)
                         models.append(model)
                 chosen[(a, b)] = model
-        module, layout = compile_models(models)
+        self._features = self._needed_features()
+        self._layout_models = models
+        module, layout = compile_models(models, self._features)
         table = np.zeros((n, n, layout.width))
         largest_radius = float(self.particles.radius.max()) if len(self.particles) else 0.0
         reach = 0.0
@@ -768,6 +770,24 @@ class Simulation:
             table[b, a] = row
             reach = max(reach, row[codes.PAIR_REACH_COLUMN])
         return module, layout, table, reach
+
+    def _needed_features(self) -> Features:
+        """What the step must compile code for (granum.models.contact.compose.Features): clumps
+        (present, or a factory that makes them), moving walls, mesh walls."""
+        return Features(
+            clumps=len(self.bodies) > 0 or any(f.shape is not None for f in self._factories),
+            moving_walls=any(w.motion is not None for w in self.walls),
+            mesh_walls=any(w.kind == codes.WALL_MESH for w in self.walls))
+
+    def _cover_features(self) -> None:
+        """Before a chunk of steps: a feature that appeared since the kernel was chosen (a
+        clump inserted by hand between runs, a motion set on a wall) selects a kernel that has
+        it; the pair table and history layout stay (they depend on the laws only)."""
+        needed = self._needed_features()
+        if not self._features.covers(needed):
+            models = self._layout_models
+            self._features = self._features.union(needed)
+            self._module, _ = compile_models(models, self._features)
 
     def _check_interaction_values(self):
         """Refuse an interaction value set explicitly that no law of its pair's contact model
@@ -1061,6 +1081,7 @@ class Simulation:
         self._stats["particle_steps"] += target * len(self.particles)
 
     def _advance(self, n_steps: int) -> int:
+        self._cover_features()
         s = self.particles
         resume = False
         done = 0

@@ -42,6 +42,14 @@ from granum.kernels.codes import (
 from granum.kernels.mesh import pose_walls
 from granum.kernels.rigid import update_bodies
 
+# Compile-time switches of a generated phases module (granum.models.contact.compose.Features
+# rewrites these lines): a case without clumps or without moving walls gets a module whose
+# clump update and wall poses are pruned before Numba types them, so a sphere bed does not
+# compile them (benchmarks/compile_time.py: ~9 s of a cold start). Here, imported on its own
+# (tests), everything is in.
+CLUMPS = True  # granum:feature
+MOVING_WALLS = True  # granum:feature
+
 # A particle may drift at most this fraction of its radius in one step: beyond it a contact
 # can open and close between two steps unseen (a sphere meeting a wall or another sphere at
 # normal speed v overlaps by up to v dt before the first force acts), and a wall can be
@@ -391,11 +399,13 @@ def open_steps(integrator, dt, first_leapfrog_step, gravity, half_skin, particle
     kick = kick_of(integrator, dt, first_leapfrog_step)
     integrate(no, no, yes, integrator, dt, kick, gravity, particles, scratch,
               scratch.late_list[:0])
-    if bodies.mass.shape[0] > 0:
-        update_bodies(no, no, yes, integrator, dt, kick, gravity, particles, bodies,
-                      scratch.force_buffer, scratch.torque_buffer, scratch.chunk_max,
-                      scratch.chunk_bad)
-    pose(scratch.chunk_rows[0] * 0, motion, walls, mesh)  # row 0, not a literal (see above)
+    if CLUMPS:
+        if bodies.mass.shape[0] > 0:
+                update_bodies(no, no, yes, integrator, dt, kick, gravity, particles, bodies,
+                          scratch.force_buffer, scratch.torque_buffer, scratch.chunk_max,
+                          scratch.chunk_bad)
+    if MOVING_WALLS:
+        pose(scratch.chunk_rows[0] * 0, motion, walls, mesh)  # row 0, not a literal (see above)
     return _checks(yes, dt, half_skin, particles, scratch)
 
 
@@ -412,13 +422,15 @@ def close_step(step, last, integrator, dt, gravity, half_skin, particles, bodies
     if scratch.late_list.shape[0] > 0:
         integrate(yes, yes, start, integrator, dt, kick, gravity, particles, scratch,
                   scratch.late_list)
-    if bodies.mass.shape[0] > 0:
-        add_member_extras(particles, bodies, scratch)
-        update_bodies(yes, yes, start, integrator, dt, kick, gravity, particles, bodies,
-                      scratch.force_buffer, scratch.torque_buffer, scratch.chunk_max,
-                      scratch.chunk_bad)
-    if start:
-        pose(step + 1, motion, walls, mesh)
+    if CLUMPS:
+        if bodies.mass.shape[0] > 0:
+            add_member_extras(particles, bodies, scratch)
+            update_bodies(yes, yes, start, integrator, dt, kick, gravity, particles, bodies,
+                          scratch.force_buffer, scratch.torque_buffer, scratch.chunk_max,
+                          scratch.chunk_bad)
+    if MOVING_WALLS:
+        if start:
+            pose(step + 1, motion, walls, mesh)
     sum_wall_loads(scratch.wall_buffer, walls.load)
     return _checks(start, dt, half_skin, particles, scratch)
 
@@ -430,11 +442,12 @@ def total_loads(integrator, dt, gravity, particles, bodies, walls, scratch):
     yes, no, _ = unfolded(particles.position)
     integrate(yes, no, no, integrator, dt, 0.5 * dt, gravity, particles, scratch,
               scratch.late_list[:0])
-    if bodies.mass.shape[0] > 0:
-        add_member_extras(particles, bodies, scratch)
-        update_bodies(yes, no, no, integrator, dt, 0.5 * dt, gravity, particles, bodies,
-                      scratch.force_buffer, scratch.torque_buffer, scratch.chunk_max,
-                      scratch.chunk_bad)
+    if CLUMPS:
+        if bodies.mass.shape[0] > 0:
+            add_member_extras(particles, bodies, scratch)
+            update_bodies(yes, no, no, integrator, dt, 0.5 * dt, gravity, particles, bodies,
+                          scratch.force_buffer, scratch.torque_buffer, scratch.chunk_max,
+                          scratch.chunk_bad)
     sum_wall_loads(scratch.wall_buffer, walls.load)
 
 

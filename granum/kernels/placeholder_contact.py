@@ -11,6 +11,9 @@ from numba import njit
 # sets this from the chosen models, so the default laws (λ = 0) compile without the per-contact
 # table read; the stand-in template keeps the general path.
 SHORTENED_LEVER = True
+# Whether the case has mesh walls: the composed module sets it (no mesh: the pair loop's
+# mesh contact code is pruned before typing); the stand-in keeps it.
+MESH_WALLS = True
 
 
 @njit(cache=True)

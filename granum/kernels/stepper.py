@@ -83,6 +83,7 @@ from granum.kernels.integrate import (  # noqa: F401 (re-exported: granum.guards
 )
 from granum.kernels.mesh import gather_candidates, match_history, select_contacts, store_contacts
 from granum.kernels.placeholder_contact import (  # granum:contact-import
+    MESH_WALLS,  # granum:contact-import
     SHORTENED_LEVER,  # granum:contact-import
     contact_force,  # granum:contact-import
 )  # granum:contact-import
@@ -337,7 +338,9 @@ def _pair_forces(dt, fuse, start, integrator, gravity, pair_props, particles, pa
                 tix += tx
                 tiy += ty
                 tiz += tz
-            if has_mesh and _near_mesh(i, mesh_start, mesh_contact_tri):
+            # MESH_WALLS: a compile-time constant of the composed module (no mesh wall: the
+            # mesh contact code is pruned before typing)
+            if MESH_WALLS and has_mesh and _near_mesh(i, mesh_start, mesh_contact_tri):
                 mfx, mfy, mfz, mtx, mty, mtz, touched, no_room = _mesh_forces(
                     i, np.int64(c), dt, xi, yi, zi, ri, mi, mat_i, velocity, angular_velocity,
                     pair_props, wall_motion, wall_material, mesh_arrays, wbuf, has_reach)
