@@ -6,9 +6,21 @@ This module is a *template*: it calls ``contact_force``, which the composer
 this file's source in a cached module, so that Numba compiles the chosen laws inline and caches
 the result on disk. Imported on its own it uses a placeholder law (tests of the template). Only
 what must see the laws is here — the pair loop ``_pair_forces`` (sphere–sphere, sphere–wall and
-sphere–triangle contacts, with ``_wall_contact_load`` and ``_mesh_forces`` inlined) and the
-driver ``advance`` — so a second law combination compiles only these (benchmarks/compile_time.py).
-Kernel arguments are the named bundles of :mod:`granum.kernels.bundles`.
+sphere–triangle contacts) and the driver ``advance`` — so a second law combination compiles
+only these (benchmarks/compile_time.py). Kernel arguments are the named bundles of
+:mod:`granum.kernels.bundles`.
+
+Compile time. The laws (``contact_force``) and the wall contact (``_wall_contact_load``) are
+inlined into the pair loop by LLVM (``forceinline``), not copied into its Numba IR
+(``inline="always"``): Numba types, fuses and lowers a parallel loop's body several times, at
+a cost that grows faster than its size, and the three copies of the laws (pair, wall, mesh
+triangle) made the pair loop ~37 of a 74 s cold start; now ~11 s, at the same speed on the bed
+benchmark. The mesh contacts (``_mesh_forces``) are a plain call, made only for particles with
+triangles listed, and exist only in kernels composed with ``MESH_WALLS`` (a compile-time
+constant of the composed module, granum.models.contact.compose.Features). Speed comes from the
+loop body itself being in the parallel loop: the same body as a per-chunk function called from
+a one-line parallel loop (measured again, with Numba's ``noalias`` and ``error_model="numpy"``
+that a parallel loop's body gets) ran the collapsing bed ~35 % slower.
 
 A step, as phases (velocity Verlet; Euler and leapfrog differ only in ``move_particle``):
 
@@ -174,12 +186,12 @@ def _pair_forces(dt, fuse, start, integrator, gravity, pair_props, particles, pa
     reads particle i after its row in this step: later rows list only larger indices, and other
     chunks only late particles.
 
-    One parallel function whose loop over chunks holds the whole narrow phase and laws
-    (inlined): measured on the bed benchmark, a plain per-chunk function called from a one-line
-    parallel loop compiled in a third of the time but ran the settled bed ~16 % and the
-    collapsing bed ~35 % slower (no aliasing facts across the call, no inlining of the laws
-    into the loop), and the sphere fast path must not lose speed. The law-independent phases
-    (granum.kernels.integrate) compile once, outside the generated module.
+    One parallel function whose loop over chunks holds the whole narrow phase, the laws
+    inlined by LLVM (see the module docstring): measured on the bed benchmark, a plain
+    per-chunk function called from a one-line parallel loop ran the settled bed ~12-16 % and
+    the collapsing bed ~35 % slower, and the sphere fast path must not lose speed. The
+    law-independent phases (granum.kernels.integrate) compile once, outside the generated
+    module.
     """
     position = particles.position
     velocity = particles.velocity

@@ -60,3 +60,50 @@ def test_two_materials_with_different_models_in_one_run(glass, steel):
     assert sim.particles.force[j, 0] == pytest.approx(1e3 * 5e-6, rel=1e-6)
     assert sim.particles.force[i, 2] > 0
     assert np.isclose(sim.particles.force[i, 2], sim.particles.force[j, 2])
+
+
+def test_features_cover_and_join():
+    every = compose.Features()
+    spheres = compose.Features(clumps=False, moving_walls=False, mesh_walls=False)
+    assert every.covers(spheres) and not spheres.covers(every)
+    assert spheres.union(compose.Features(True, False, False)) == compose.Features(
+        True, False, False)
+
+
+def test_an_absent_feature_is_a_false_switch_in_the_generated_source():
+    spheres = compose.Features(clumps=False, moving_walls=False, mesh_walls=False)
+    models = [gr.HertzMindlin()]
+    source = compose.generate_source(models, compose.layout_for(models), spheres)
+    assert "MESH_WALLS = False" in source
+    assert f"from {compose.phases_name(spheres)} import" in source
+    phases = compose.phases_module(spheres)
+    text = open(phases.__file__).read()
+    assert "CLUMPS = False  # granum:feature" in text
+    assert "MOVING_WALLS = False  # granum:feature" in text
+    assert not phases.CLUMPS and not phases.MOVING_WALLS
+
+
+def _bed_of_spheres():
+    sim = gr.Simulation(domain=gr.Box((0, 0, 0), (0.02, 0.02, 0.02)), gravity=(0, 0, -9.81),
+                        dt=1e-5)
+    bead = sim.add_material(gr.Material("bead", 2500.0, 1e7, 0.3))
+    sim.set_default_interaction(restitution=0.5, friction=0.5)
+    sim.add_walls(gr.box_walls((0, 0, 0), (0.02, 0.02, 0.02), bead))
+    sim.add_particles([[0.005, 0.005, 0.005]], [1e-3], bead)
+    return sim, bead
+
+
+def test_a_sphere_case_compiles_without_clumps_and_a_clump_added_later_gets_a_kernel_with_them():
+    sim, bead = _bed_of_spheres()
+    sim.run(steps=2)
+    assert sim._features == compose.Features(clumps=False, moving_walls=False,
+                                             mesh_walls=False)
+    dumbbell = gr.ClumpTemplate([[-5e-4, 0, 0], [5e-4, 0, 0]], [6e-4, 6e-4])
+    sim.add_clumps(dumbbell, [[0.012, 0.012, 0.012]], bead)
+    height = float(sim.bodies.position[0, 2])
+    sim.run(steps=200)
+    assert sim._features.clumps
+    # the clump fell freely for 200 steps: Δz = -g t² / 2 (t = 2 ms, 19.6 µm), to round-off of
+    # the integrator (velocity Verlet is exact for constant acceleration)
+    assert sim.bodies.position[0, 2] - height == pytest.approx(-0.5 * 9.81 * (200e-5) ** 2,
+                                                               rel=1e-6)
