@@ -2,6 +2,7 @@ import numpy as np
 import pytest
 
 import granum as gr
+from granum.bodies import ClumpTemplate
 from granum.models.contact import compose
 from granum.models.contact.base import known_laws, make_law
 
@@ -98,7 +99,7 @@ def test_a_sphere_case_compiles_without_clumps_and_a_clump_added_later_gets_a_ke
     sim.run(steps=2)
     assert sim._features == compose.Features(clumps=False, moving_walls=False,
                                              mesh_walls=False)
-    dumbbell = gr.ClumpTemplate([[-5e-4, 0, 0], [5e-4, 0, 0]], [6e-4, 6e-4])
+    dumbbell = ClumpTemplate([[-5e-4, 0, 0], [5e-4, 0, 0]], [6e-4, 6e-4])
     sim.add_clumps(dumbbell, [[0.012, 0.012, 0.012]], bead)
     height = float(sim.bodies.position[0, 2])
     sim.run(steps=200)
