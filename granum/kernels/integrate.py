@@ -222,7 +222,7 @@ def reduced_load(i, gravity, force, torque, mass, force_buffer, torque_buffer, e
     return fx, fy, fz, tx, ty, tz
 
 
-@njit(cache=True, fastmath={"contract"}, error_model="numpy")
+@njit(parallel=True, cache=True, fastmath={"contract"})
 def integrate(reduce, finish, start, integrator, dt, kick, gravity, particles, scratch, subset):
     """One pass over the free spheres (all, or the indices in ``subset`` when it is not empty),
     fusing up to three jobs (values stay in registers between them):
@@ -260,7 +260,7 @@ def integrate(reduce, finish, start, integrator, dt, kick, gravity, particles, s
     every = subset.shape[0] == 0
     n = position.shape[0] if every else subset.shape[0]
     nchunks = chunk_max.shape[0]
-    for c in range(nchunks):
+    for c in prange(nchunks):
         lo = (n * c) // nchunks
         hi = (n * (c + 1)) // nchunks
         bad = -1 if every else chunk_bad[c, BAD_NAN]

@@ -100,10 +100,10 @@ def _scan_all(position, radius, body, cutoff_extra, dims, cell_of, cell_start, c
         counts[i + 1] = found
 
 
-@njit(cache=True)  # serial: memory-bound, and a parallel loop costs ~1 s of compile
+@njit(parallel=True, cache=True)
 def _compact(scratch, counts, neighbors):
     n = scratch.shape[0]
-    for i in range(n):
+    for i in prange(n):
         start = counts[i]
         length = counts[i + 1] - start
         row = scratch[i]
@@ -256,7 +256,7 @@ def _scan_walls(i, position, radius, cutoff_extra, wall_kind, wall_geometry, out
     return found
 
 
-@njit(cache=True)  # serial: a few walls per sphere; a parallel loop costs ~2 s of compile
+@njit(parallel=True, cache=True)
 def build_wall_list(position, radius, cutoff_extra, wall_kind, wall_geometry):
     """Particle–wall candidate list in CSR form: (row_start (N+1,), walls (M,)), each row sorted.
 
@@ -266,13 +266,13 @@ def build_wall_list(position, radius, cutoff_extra, wall_kind, wall_geometry):
     n = position.shape[0]
     counts = np.zeros(n + 1, dtype=np.int64)
     dummy = np.empty(0, dtype=np.int64)
-    for i in range(n):
+    for i in prange(n):
         counts[i + 1] = _scan_walls(i, position, radius, cutoff_extra, wall_kind, wall_geometry,
                                     dummy, False)
     for i in range(n):
         counts[i + 1] += counts[i]
     walls = np.empty(counts[n], dtype=np.int64)
-    for i in range(n):
+    for i in prange(n):
         _scan_walls(i, position, radius, cutoff_extra, wall_kind, wall_geometry,
                     walls[counts[i]:counts[i + 1]], True)
     return counts, walls
