@@ -9,8 +9,10 @@ tens of seconds compiling before the first step, which looks like a hang unless 
 
 The usual time: a cold compile of hertz + mindlin, the default laws, on the 2-core development
 machine (Numba 0.68, Python 3.11) from empty caches (benchmarks/compile_time.py, quiet machine):
-70 s to prepare and step, of which the pair loop is ~31 s; a second law combination in the same
-process then adds 42 s (before the phase split: ~77 s), since the law-independent phases
+31 s to prepare and step, of which the pair loop is ~11 s (70 s and ~37 s before the laws were
+inlined by LLVM and absent features pruned, granum.models.contact.compose.Features); a second
+law combination in the same process then adds 14 s (42 s before; before the phase split
+~77 s), since the law-independent phases
 (integration, clump update, wall poses, checks: granum.kernels.integrate, generated once as
 ``granum_phases_<hash>`` beside the kernels), the neighbour and mesh kernels compile once, and
 only the pair loop and the step driver are compiled per law combination. Loading the kernels
@@ -26,7 +28,7 @@ from pathlib import Path
 from .io import atomic
 
 #: seconds of a cold compile of the default laws on the (loaded) development machine (see above)
-USUAL_COMPILE_SECONDS = 70.0
+USUAL_COMPILE_SECONDS = 31.0
 MEMORY_FILE = "compile_seconds.json"
 
 

@@ -71,7 +71,6 @@ both the contact velocity and the torque, walls included).
 import math
 
 import numpy as np
-
 from numba import njit, prange
 
 from granum.kernels.codes import (

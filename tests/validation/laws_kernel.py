@@ -1,10 +1,10 @@
 """One compiled kernel for every engine test of the rolling, adhesion and cohesion laws.
 
 Each distinct combination of contact models compiles a kernel (loaded from the disk cache
-afterwards). Cold, a one-model kernel takes about 70 s here and this seven-model one 5–9 min
-(measured 2026-12: 5.3 min inside a suite run, 9.5 min alone), the longest single item of a cold
-`make test` (tests/conftest.py starts it first); compile-once law-independent kernels (#10) are
-the fix. The kernel's source depends on the
+afterwards). Cold, a one-model kernel takes about 31 s here; this seven-model one took 5–9 min
+(2026-12: 5.3 min inside a suite run, 9.5 min alone) while the laws were copied into the pair
+loop's IR at each of their three call sites, and is still the longest single item of a cold
+`make test` (tests/conftest.py starts it first). The kernel's source depends on the
 *structure* of the models (which laws, in which order), not on their parameters, which live in
 the pair table. So these tests build their simulations through :func:`simulation`: a fixed list of
 materials ("slots"), each with a model of a fixed structure whose parameters the test chooses,

@@ -61,13 +61,13 @@ class Features:
     moving_walls: bool = True
     mesh_walls: bool = True
 
-    def covers(self, other: "Features") -> bool:
+    def covers(self, other: Features) -> bool:
         """Whether a kernel compiled with these features runs a case that needs ``other``."""
         return all(mine or not theirs for mine, theirs in zip(
             (self.clumps, self.moving_walls, self.mesh_walls),
             (other.clumps, other.moving_walls, other.mesh_walls), strict=True))
 
-    def union(self, other: "Features") -> "Features":
+    def union(self, other: Features) -> Features:
         return Features(self.clumps or other.clumps, self.moving_walls or other.moving_walls,
                         self.mesh_walls or other.mesh_walls)
 
