@@ -771,11 +771,12 @@ class _Schema:
                 "velocity (m/s), one for all or one per sphere", None)),
             angular_velocity=(Vector3 | list[Vector3] | None, _field(
                 "angular velocity (rad/s), one for all or one per sphere", None)))
-        from .case_shapes import ClumpFillSpec, ShapeSpec
+        from .case_shapes import ClumpFillSpec, ExplicitClumpsSpec, ShapeSpec
 
         self.clumps = ClumpFillSpec
-        self.particles = Annotated[self.random | self.lattice | self.explicit | ClumpFillSpec,
-                                   Field(discriminator="type")]
+        self.explicit_clumps = ExplicitClumpsSpec
+        self.particles = Annotated[self.random | self.lattice | self.explicit | ClumpFillSpec
+                                   | ExplicitClumpsSpec, Field(discriminator="type")]
         self.interaction = create_model(
             "InteractionSpec", __config__=STRICT,
             __doc__="The interaction of one pair of materials (sim.set_interaction); values "
@@ -1474,6 +1475,12 @@ def _cross_check(spec, issues: list[Issue], folder: Path) -> None:
     for index, entry in enumerate(spec.particles):
         path = f"particles[{index}]"
         material_ref(f"{path}.material", entry.material)
+        if entry.type == "explicit_clumps":
+            template = case_shapes.shape_reference(f"{path}.shape", entry.shape, templates,
+                                                   issues, Issue, _suggest)
+            if template is not None:
+                note_radius(entry.material, float(template.radii.min()))
+            continue
         if entry.type == "clumps":
             template = case_shapes.shape_reference(f"{path}.shape", entry.shape, templates,
                                                    issues, Issue, _suggest)
@@ -1686,6 +1693,12 @@ def _entry_count(entry, spec=None) -> tuple[int, str, Any]:
 
         members = 1 if spec is None else member_count(spec, entry.shape)
         return entry.count * members, "count", entry.count
+    if entry.type == "explicit_clumps":
+        from .case_shapes import member_count
+
+        members = 1 if spec is None else member_count(spec, entry.shape)
+        return (len(entry.position) * members, "position",
+                f"{len(entry.position)} positions")
     if entry.type == "random":
         return entry.count, "count", entry.count
     if entry.type == "lattice":
@@ -1899,7 +1912,11 @@ def build_simulation(source, threads: int | None = None):
         remember_entry(templates[s.name], _absolute_mesh_files(data, folder)["shapes"][index])
     for index, p in enumerate(spec.particles):
         material = materials[p.material]
-        if p.type == "clumps":
+        if p.type == "explicit_clumps":
+            at(f"particles[{index}]", lambda p=p, m=material: simulation.add_clumps(
+                templates[p.shape], p.position, m, orientation=p.orientation,
+                velocity=p.velocity, angular_velocity=p.angular_velocity))
+        elif p.type == "clumps":
             at(f"particles[{index}]", lambda p=p, m=material: simulation.fill_clumps(
                 p.lower, p.upper, p.count, templates[p.shape], m, seed=p.seed,
                 velocity=p.velocity, angular_velocity=p.angular_velocity))
@@ -2196,8 +2213,9 @@ def _shape_names(simulation):
     → name (:func:`granum.case_shapes.shapes_to_case`)."""
     from .case_shapes import shapes_to_case
 
-    used = [a["shape"] for method, a in getattr(simulation, "particle_sources", [])
-            if method == "fill_clumps"]
+    used = [a["shape"] if method == "fill_clumps" else a["template"]
+            for method, a in getattr(simulation, "particle_sources", [])
+            if method in ("fill_clumps", "add_clumps")]
     used += [f.shape for f in simulation._factories if getattr(f, "shape", None) is not None]
     return shapes_to_case(used)
 
@@ -2231,6 +2249,17 @@ def _sources_to_case(simulation) -> list[dict]:
             for key in ("seed", "velocity", "angular_velocity"):
                 if a[key] is not None:
                     entry[key] = a[key]
+        elif method == "add_clumps":
+            entry = {"type": "explicit_clumps",
+                     "shape": _shape_names(simulation)[1][id(a["template"])],
+                     "position": np.asarray(a["position"], dtype=float).reshape(-1, 3),
+                     "material": material}
+            if a["orientation"] is not None:
+                entry["orientation"] = np.asarray(a["orientation"], dtype=float).reshape(-1, 4)
+            for key in ("velocity", "angular_velocity"):
+                if a[key] is not None:
+                    value = np.asarray(a[key], dtype=float)
+                    entry[key] = value.reshape(-1, 3) if value.size != 3 else value.reshape(3)
         elif method == "add_particles":
             position = np.asarray(a["position"], dtype=float).reshape(-1, 3)
             radius = np.asarray(a["radius"], dtype=float)
@@ -2625,8 +2654,9 @@ def reference_markdown() -> str:
                 *_table(model, skip=("type",)), ""]
     out += ["## `particles[]`", "", "Applied in order; each entry has a `type`.", ""]
     calls = {"random": "sim.fill_random(...)", "lattice": "sim.fill_lattice(...)",
-             "explicit": "sim.add_particles(...)", "clumps": "sim.fill_clumps(...)"}
-    for model in (s.random, s.lattice, s.explicit, s.clumps):
+             "explicit": "sim.add_particles(...)", "clumps": "sim.fill_clumps(...)",
+             "explicit_clumps": "sim.add_clumps(...)"}
+    for model in (s.random, s.lattice, s.explicit, s.clumps, s.explicit_clumps):
         tag = _tag_of(model, "type")
         out += [f"### `type: {tag}` — `{calls[tag]}`", "", _doc(model), "",
                 *_table(model, skip=("type",)), ""]

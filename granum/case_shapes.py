@@ -107,6 +107,26 @@ class ClumpFillSpec(BaseModel):
                                                                 "every clump (rad/s)")
 
 
+class ExplicitClumpsSpec(BaseModel):
+    """Rigid clumps of a named shape with their centres of mass at given points
+    (sim.add_clumps): the form a Python-built case with placed clumps is written back in."""
+
+    model_config = _STRICT
+    type: Literal["explicit_clumps"]
+    shape: str = Field(description="name of one of the shapes")
+    position: list[_Vector3] = Field(description="centre of mass of each clump (m)",
+                                     min_length=1)
+    material: str = Field(description="name of the clumps' material; its density applies to "
+                                      "the union of the shape's spheres")
+    orientation: list[tuple[_Finite, _Finite, _Finite, _Finite]] | None = Field(
+        None, description="quaternion (w, x, y, z) of each clump turning the shape's own frame "
+                          "into space (dimensionless); null: unturned")
+    velocity: _Vector3 | list[_Vector3] | None = Field(
+        None, description="velocity of the centres of mass (m/s), one for all or one per clump")
+    angular_velocity: _Vector3 | list[_Vector3] | None = Field(
+        None, description="angular velocity (rad/s), one for all or one per clump")
+
+
 @functools.lru_cache(maxsize=16)
 def _fitted(path: str, mtime: float, spheres: int, resolution: int, scale: float, seed: int,
             name: str):
@@ -221,8 +241,12 @@ def member_count(spec, name) -> int:
     return 1
 
 
+#: the particles entries that make clumps
+CLUMP_TYPES = ("clumps", "explicit_clumps")
+
+
 def uses_clumps(spec) -> bool:
-    return any(p.type == "clumps" for p in spec.particles) or any(
+    return any(p.type in CLUMP_TYPES for p in spec.particles) or any(
         getattr(f, "shape", None) is not None for f in spec.factories)
 
 

@@ -12,7 +12,9 @@ method; all take plain arrays (``sim.particles.position`` ...) so they also serv
 
 Clumps: :func:`packing`, :func:`angle_of_repose` and :func:`lacey_index` take ``body=``
 (``sim.particles.body``) and then count grains — a clump once, with its union's volume and its
-clump's mass (:func:`grains`).
+clump's mass (:func:`grains`). The frame-series measurements below count clumps when given the
+clump frames, ``run.body_frames`` (``bodies.pvd``: one point per clump at its centre of mass,
+with its mass), and member spheres when given ``run.frames``.
 
 From a run's frames (``granum.open_run(folder)``, or any particle frames):
 

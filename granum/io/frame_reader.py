@@ -104,11 +104,9 @@ class Frame:
         return f"{type(self).__name__}(index={self.index}, step={self.step}, time={self.time!r})"
 
 
-class ParticleFrame(Frame):
-    """Particles at one output step: ``position`` (m), ``velocity`` (m/s), ``radius`` (m),
-    ``ids``, ``material`` (index into the run's materials), ``angular_velocity`` (rad/s),
-    ``force`` (N), ``mass`` (kg), all in the same order (the engine's slot order, not sorted
-    by id: use ``ids``)."""
+class _PointFrame(Frame):
+    """A frame of points with ids: ``position`` (m), ``ids``, ``velocity`` (m/s),
+    ``angular_velocity`` (rad/s), in the engine's slot order (not sorted by id: use ``ids``)."""
 
     @property
     def position(self) -> np.ndarray:
@@ -119,16 +117,26 @@ class ParticleFrame(Frame):
         return self["id"]
 
     @property
-    def radius(self) -> np.ndarray:
-        return self["radius"]
-
-    @property
     def velocity(self) -> np.ndarray:
         return self["velocity"]
 
     @property
     def angular_velocity(self) -> np.ndarray:
         return self["angular_velocity"]
+
+    def __len__(self):
+        return len(self.points)
+
+
+class ParticleFrame(_PointFrame):
+    """Particles at one output step: ``position`` (m), ``velocity`` (m/s), ``radius`` (m),
+    ``ids``, ``material`` (index into the run's materials), ``angular_velocity`` (rad/s),
+    ``force`` (N), ``mass`` (kg), all in the same order (the engine's slot order, not sorted
+    by id: use ``ids``)."""
+
+    @property
+    def radius(self) -> np.ndarray:
+        return self["radius"]
 
     @property
     def force(self) -> np.ndarray:
@@ -152,8 +160,26 @@ class ParticleFrame(Frame):
                 "analysis function")
         return density[self.material] * (4.0 / 3.0 * np.pi) * self.radius ** 3
 
-    def __len__(self):
-        return len(self.points)
+
+class BodyFrame(_PointFrame):
+    """Rigid bodies (clumps) at one output step (``bodies.pvd``, granum.io.vtk_bodies): one
+    point per clump at its centre of mass — ``position`` (m), ``ids`` (stable body ids),
+    ``velocity`` (m/s), ``angular_velocity`` (rad/s), ``mass`` (kg, the union's),
+    ``quaternion`` (w, x, y, z: template frame → space) and ``template`` (index). The
+    frame-series measurements (plane crossings, mass flow, residence, tracks) take these
+    frames as they take particle frames, and then count clumps, not member spheres."""
+
+    @property
+    def mass(self) -> np.ndarray:
+        return self["mass"]
+
+    @property
+    def quaternion(self) -> np.ndarray:
+        return self["quaternion"]
+
+    @property
+    def template(self) -> np.ndarray:
+        return self["template"]
 
 
 class WallFrame(Frame):

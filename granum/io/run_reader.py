@@ -29,7 +29,14 @@ import numpy as np
 
 from . import run_folder
 from . import units as units_table
-from .frame_reader import ContactFrame, FrameSeries, ParticleFrame, RunReadError, WallFrame
+from .frame_reader import (
+    BodyFrame,
+    ContactFrame,
+    FrameSeries,
+    ParticleFrame,
+    RunReadError,
+    WallFrame,
+)
 
 SERIES = "series.csv"
 SERIES_META = "series.meta.json"
@@ -229,6 +236,13 @@ class Run:
         """Particle frames (particles.pvd): ``len``, ``times``, ``steps``, ``[i]``, ``at(t)``,
         iteration; each a :class:`~granum.io.frame_reader.ParticleFrame`."""
         return self._series_of("particles", ParticleFrame)
+
+    @property
+    def body_frames(self) -> FrameSeries:
+        """Clump frames (bodies.pvd, written by the ``bodies_vtk`` output), each a
+        :class:`~granum.io.frame_reader.BodyFrame`: give them to the frame-series measurements
+        (``granum.analysis.plane_crossings(run.body_frames, ...)``) to count clumps."""
+        return self._series_of("bodies", BodyFrame)
 
     @property
     def wall_frames(self) -> FrameSeries:

@@ -168,8 +168,19 @@ def test_a_clump_counts_once_in_mass_momentum_and_energy():
     assert np.isclose(sim.kinetic_energy, 0.5 * clump * 5 + 0.5 * sphere * 9, rtol=1e-12)
 
 
-def test_clumps_added_from_arrays_say_they_have_no_case_form():
+def test_clumps_added_from_arrays_are_written_back_as_explicit_clumps():
     sim = _simulation()
-    sim.add_clumps(ROD, [[0.05, 0.05, 0.05]], "grain")
-    with pytest.raises(CaseError, match="add_clumps has no case-file form"):
-        sim.to_case()
+    turn = [np.cos(0.25), 0.0, np.sin(0.25), 0.0]  # half-angle 0.25 rad about y
+    sim.add_clumps(ROD, [[0.05, 0.05, 0.05], [0.03, 0.05, 0.05]], "grain",
+                   orientation=[turn, [1.0, 0.0, 0.0, 0.0]], velocity=[0.0, 0.0, -1.0])
+    case = sim.to_case()
+    entry = case["particles"][0]
+    assert entry["type"] == "explicit_clumps" and len(entry["position"]) == 2
+    assert entry["shape"] == case["shapes"][0]["name"]
+    rebuilt = gr.Simulation.from_case(case)
+    # the same clumps: centres, orientations, members and masses to round-off
+    np.testing.assert_allclose(rebuilt.bodies.position, sim.bodies.position, rtol=1e-12)
+    np.testing.assert_allclose(rebuilt.bodies.quaternion, sim.bodies.quaternion, rtol=1e-12)
+    np.testing.assert_allclose(rebuilt.particles.position, sim.particles.position, rtol=1e-12)
+    np.testing.assert_allclose(rebuilt.bodies.mass, sim.bodies.mass, rtol=1e-12)
+    np.testing.assert_allclose(rebuilt.bodies.velocity, sim.bodies.velocity, rtol=1e-12)
