@@ -1,0 +1,199 @@
+"""Parallel bond of Potyondy & Cundall (2004), "A bonded-particle model for rock", Int. J. Rock
+Mech. Min. Sci. 41:1329–1364 (PC 2004), section 2.2 and Eqs. 10–14.
+
+The bond is a disc of cement of radius R̄ = λ̄ min(R_A, R_B) glued between spheres A and B, a set
+of elastic springs spread uniformly over the disc (per unit area: normal k̄_n, shear k̄_s, in Pa/m)
+that acts in parallel with the ordinary contact law of the pair. Its section (PC 2004 Eq. 11):
+
+    A = π R̄²,   I = π R̄⁴/4 (about a diameter),   J = π R̄⁴/2 (polar)
+
+Over one step dt, from the relative motion at the bond centre (PC 2004 Eq. 12):
+
+    ΔF_n = k̄_n A Δu_n,   ΔF_s = -k̄_s A Δu_s,   ΔM_t = -k̄_s J Δθ_n,   ΔM_b = -k̄_n I Δθ_s
+
+with v = the velocity of B's material point at the bond centre relative to A's (centre
+velocities plus the spin parts ω × (bond centre − particle centre), computed by the caller),
+w = ω_B − ω_A, n the unit normal from A to B, and
+
+    Δu_n = -(v · n) dt (> 0 when the spheres approach),   Δu_s = (v - (v · n) n) dt,
+    Δθ_n = (w · n) dt,   Δθ_s = (w - (w · n) n) dt.
+
+Peak stresses at the rim of the bond (PC 2004 Eq. 14, beam theory on the disc):
+
+    σ_max = -F_n/A + |M_b| R̄/I,   τ_max = |F_s|/A + |M_t| R̄/J
+
+Sign conventions (PC 2004's, as in PFC):
+
+- F_n > 0 is compression (the bond pushes the spheres apart), F_n < 0 is tension; σ_max > 0 is
+  tensile, so a bond stretched by δ holds F_n = -k̄_n A δ and σ_max = k̄_n δ.
+- The loads are those the bond exerts on B: force F_n n + F_s, moment M_t n + M_b (acting at the
+  bond centre). A gets the opposite force and moment; the engine adds the moments of the forces
+  about each sphere centre (lever arm: bond centre − sphere centre).
+
+Rotation of the stored vectors with the contact plane. F_s and M_b live in the plane normal to n,
+which turns with the pair. Before the increments are added they are carried to the new plane by
+two exact rotations (PC 2004 section 2.2 states only that the shear force is "rotated" with the
+contact plane; the two-step form is the one of the PFC manual's incremental update and of
+Cundall & Strack 1979's shear-force update, written here as rotations so the length is kept to
+round-off):
+
+1. tilt: the rotation about n_old × n_new that takes the previous normal onto the current one
+   (Rodrigues' formula in the division-free form R v = c v + k × v + k (k · v)/(1 + c),
+   k = n_old × n_new, c = n_old · n_new);
+2. spin: the rotation about n_new by the pair's mean spin ½ (ω_A + ω_B) · n dt, which the tilt
+   cannot see (a pair turning about its own axis).
+
+The two together follow any rigid rotation of the pair to second order in its angle per step
+(exactly when the axis is normal to n), and never change |F_s| or |M_b| beyond round-off
+(tests/models/bond/test_parallel_bond.py checks both over a quarter turn).
+
+No damping is built in: PC 2004 damp the particles (local damping), not the bond.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import ClassVar
+
+from numba import njit
+
+from ...errors import ConfigurationError, require_positive, require_range
+from .strength import DISTRIBUTIONS, check_spread
+
+
+@njit(cache=True, inline="always")
+def _carry_to_new_plane(vx, vy, vz, old_nx, old_ny, old_nz, nx, ny, nz, spin_angle):
+    """A vector of the old contact plane rotated into the new one: tilt (old normal onto the new
+    one, Rodrigues) then spin about the new normal by ``spin_angle`` (module docstring)."""
+    # tilt: k = n_old × n_new (|k| = sin of the tilt), c = cos of the tilt
+    kx = old_ny * nz - old_nz * ny
+    ky = old_nz * nx - old_nx * nz
+    kz = old_nx * ny - old_ny * nx
+    c = old_nx * nx + old_ny * ny + old_nz * nz
+    k_dot_v = (kx * vx + ky * vy + kz * vz) / (1.0 + c)
+    tx = c * vx + (ky * vz - kz * vy) + kx * k_dot_v
+    ty = c * vy + (kz * vx - kx * vz) + ky * k_dot_v
+    tz = c * vz + (kx * vy - ky * vx) + kz * k_dot_v
+    # spin about n: v cos α + (n × v) sin α (v lies in the plane, so n (n · v) is zero)
+    cos_spin = math.cos(spin_angle)
+    sin_spin = math.sin(spin_angle)
+    rx = cos_spin * tx + sin_spin * (ny * tz - nz * ty)
+    ry = cos_spin * ty + sin_spin * (nz * tx - nx * tz)
+    rz = cos_spin * tz + sin_spin * (nx * ty - ny * tx)
+    return rx, ry, rz
+
+
+@njit(cache=True)
+def parallel_bond_update(nx, ny, nz, vx, vy, vz, wx, wy, wz, normal_spin, dt,
+                         normal_stiffness, shear_stiffness, bond_radius,
+                         normal_force, shear_force_x, shear_force_y, shear_force_z,
+                         twisting_moment, bending_moment_x, bending_moment_y, bending_moment_z,
+                         old_nx, old_ny, old_nz):
+    """One step of the parallel bond (module docstring).
+
+    Inputs: the current unit normal n (A to B); v, the relative velocity at the bond centre (m/s);
+    w = ω_B − ω_A (rad/s); ``normal_spin`` = ½ (ω_A + ω_B) · n (rad/s); dt (s); k̄_n, k̄_s (Pa/m);
+    R̄ (m); the stored state: F_n (N), F_s (N), M_t (N m), M_b (N m) and the normal of the
+    previous step.
+
+    Returns ``(normal_force, shear_force_x, shear_force_y, shear_force_z, twisting_moment,
+    bending_moment_x, bending_moment_y, bending_moment_z, nx, ny, nz, sigma_max, tau_max)``:
+    the new state (n to be stored as the next step's previous normal) and the peak stresses (Pa).
+    """
+    # section of the cement disc, PC 2004 Eq. 11
+    r2 = bond_radius * bond_radius
+    area = math.pi * r2
+    inertia = 0.25 * math.pi * r2 * r2
+    polar = 2.0 * inertia
+
+    spin_angle = normal_spin * dt
+    fsx, fsy, fsz = _carry_to_new_plane(shear_force_x, shear_force_y, shear_force_z,
+                                        old_nx, old_ny, old_nz, nx, ny, nz, spin_angle)
+    mbx, mby, mbz = _carry_to_new_plane(bending_moment_x, bending_moment_y, bending_moment_z,
+                                        old_nx, old_ny, old_nz, nx, ny, nz, spin_angle)
+
+    # relative motion split into normal and in-plane parts, PC 2004 Eq. 12
+    v_normal = vx * nx + vy * ny + vz * nz
+    w_normal = wx * nx + wy * ny + wz * nz
+    approach = -v_normal * dt
+    shear_x = (vx - v_normal * nx) * dt
+    shear_y = (vy - v_normal * ny) * dt
+    shear_z = (vz - v_normal * nz) * dt
+    twist = w_normal * dt
+    bend_x = (wx - w_normal * nx) * dt
+    bend_y = (wy - w_normal * ny) * dt
+    bend_z = (wz - w_normal * nz) * dt
+
+    normal_force = normal_force + normal_stiffness * area * approach
+    fsx -= shear_stiffness * area * shear_x
+    fsy -= shear_stiffness * area * shear_y
+    fsz -= shear_stiffness * area * shear_z
+    twisting_moment = twisting_moment - shear_stiffness * polar * twist
+    mbx -= normal_stiffness * inertia * bend_x
+    mby -= normal_stiffness * inertia * bend_y
+    mbz -= normal_stiffness * inertia * bend_z
+
+    # peak stresses at the rim, PC 2004 Eq. 14 (σ > 0 tensile)
+    shear_magnitude = math.sqrt(fsx * fsx + fsy * fsy + fsz * fsz)
+    bending_magnitude = math.sqrt(mbx * mbx + mby * mby + mbz * mbz)
+    sigma_max = -normal_force / area + bending_magnitude * bond_radius / inertia
+    tau_max = shear_magnitude / area + abs(twisting_moment) * bond_radius / polar
+    return (normal_force, fsx, fsy, fsz, twisting_moment, mbx, mby, mbz, nx, ny, nz,
+            sigma_max, tau_max)
+
+
+def section(bond_radius: float) -> tuple[float, float, float]:
+    """(A, I, J) of a circular bond of radius R̄ (PC 2004 Eq. 11): πR̄², πR̄⁴/4, πR̄⁴/2."""
+    area = math.pi * bond_radius**2
+    inertia = 0.25 * math.pi * bond_radius**4
+    return area, inertia, 2.0 * inertia
+
+
+@dataclass(frozen=True)
+class ParallelBond:
+    """Parameters of the parallel bond (module docstring).
+
+    - ``normal_stiffness``, ``shear_stiffness``: k̄_n, k̄_s, stiffness per area (Pa/m), > 0;
+    - ``radius_multiplier``: λ̄ in (0, 1]: R̄ = λ̄ min(R_A, R_B). λ̄ = 1 makes the cement as wide
+      as the smaller sphere (PC 2004 use λ̄ = 1); a wider disc would stick out of the smaller
+      sphere's silhouette and, on a dense packing, overlap its neighbours' bonds, so it is refused;
+    - ``tensile_strength``, ``shear_strength``: σ̄_c, τ̄_c, the mean strengths (Pa), > 0;
+    - ``strength_distribution``: ``"constant"`` (default), ``"normal"`` or ``"weibull"``, and
+      ``strength_spread``: the coefficient of variation (std/mean, > 0) for ``"normal"``, the
+      Weibull modulus m (> 0) for ``"weibull"``, unused (0) for ``"constant"``; per-bond
+      strengths are drawn by :func:`granum.models.bond.strength.sample_strengths`.
+    """
+
+    normal_stiffness: float
+    shear_stiffness: float
+    tensile_strength: float
+    shear_strength: float
+    radius_multiplier: float = 1.0
+    strength_distribution: str = "constant"
+    strength_spread: float = 0.0
+
+    name: ClassVar[str] = "parallel"
+    where: ClassVar[str] = "bond"
+    update = staticmethod(parallel_bond_update)
+
+    def __post_init__(self):
+        where = self.where
+        for key, unit in (("normal_stiffness", "Pa/m"), ("shear_stiffness", "Pa/m"),
+                          ("tensile_strength", "Pa"), ("shear_strength", "Pa")):
+            object.__setattr__(self, key, require_positive(f"{where}.{key}",
+                                                           getattr(self, key), unit))
+        object.__setattr__(self, "radius_multiplier",
+                           require_range(f"{where}.radius_multiplier", self.radius_multiplier,
+                                         0.0, 1.0, low_open=True))
+        if self.strength_distribution not in DISTRIBUTIONS:
+            raise ConfigurationError(f"{where}.strength_distribution",
+                                     self.strength_distribution,
+                                     f"one of: {', '.join(DISTRIBUTIONS)}")
+        object.__setattr__(self, "strength_spread",
+                           check_spread(f"{where}.strength_spread", self.strength_distribution,
+                                        self.strength_spread))
+
+    def bond_radius(self, radius_a: float, radius_b: float) -> float:
+        """R̄ = λ̄ min(R_A, R_B) (m)."""
+        return self.radius_multiplier * min(radius_a, radius_b)
