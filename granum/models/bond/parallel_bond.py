@@ -43,9 +43,10 @@ round-off):
 2. spin: the rotation about n_new by the pair's mean spin ½ (ω_A + ω_B) · n dt, which the tilt
    cannot see (a pair turning about its own axis).
 
-The two together follow any rigid rotation of the pair to second order in its angle per step
-(exactly when the axis is normal to n), and never change |F_s| or |M_b| beyond round-off
-(tests/models/bond/test_parallel_bond.py checks both over a quarter turn).
+The two together follow a rigid rotation of the pair exactly when its axis is normal to n, and
+otherwise with an error over a given turn that falls as the square of the step angle (measured:
+1.2e-7 over a quarter turn in 1000 steps about an oblique axis); they never change |F_s| or |M_b|
+beyond round-off (tests/models/bond/test_parallel_bond.py checks both).
 
 No damping is built in: PC 2004 damp the particles (local damping), not the bond.
 """
