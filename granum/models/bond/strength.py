@@ -13,7 +13,9 @@ the order in which PC 2004 (and PFC) test the two.
 
 - ``"constant"``: every bond gets the mean;
 - ``"normal"``: mean μ, standard deviation (coefficient of variation × μ), truncated at > 0 by
-  redrawing the non-positive draws (PC 2004 give their bond strengths as mean ± std);
+  redrawing the non-positive draws (PC 2004 give their bond strengths as mean ± std); μ and
+  the std are those of the untruncated law: the truncation raises the mean by less than 0.1 %
+  for a coefficient of variation up to 0.3 (3.3 σ), more for wider spreads;
 - ``"weibull"``: modulus m and scale λ = μ / Γ(1 + 1/m), so the mean is μ (Weibull 1951);
   the standard deviation is λ √(Γ(1 + 2/m) − Γ(1 + 1/m)²).
 """
