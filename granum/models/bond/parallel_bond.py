@@ -31,11 +31,10 @@ Sign conventions (PC 2004's, as in PFC):
   about each sphere centre (lever arm: bond centre − sphere centre).
 
 Rotation of the stored vectors with the contact plane. F_s and M_b live in the plane normal to n,
-which turns with the pair. Before the increments are added they are carried to the new plane by
-two exact rotations (PC 2004 section 2.2 states only that the shear force is "rotated" with the
-contact plane; the two-step form is the one of the PFC manual's incremental update and of
-Cundall & Strack 1979's shear-force update, written here as rotations so the length is kept to
-round-off):
+which turns with the pair. Before the increments are added they are carried to the new plane
+(PC 2004 give the update in the contact plane without spelling out how the stored vectors
+follow it; the form below is granum's choice: it separates the two ways the plane can move, and
+writes each as an exact rotation so the length is kept to round-off):
 
 1. tilt: the rotation about n_old × n_new that takes the previous normal onto the current one
    (Rodrigues' formula in the division-free form R v = c v + k × v + k (k · v)/(1 + c),
