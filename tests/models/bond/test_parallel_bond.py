@@ -155,3 +155,40 @@ def test_rotation_with_the_plane_converges_at_second_order():
     # ten times the steps: a second-order scheme gives 100× less error (measured 100.0);
     # 50 would still fail a first-order one (10×)
     assert error(100) / error(1000) > 50.0
+
+
+def test_elastic_path_reversed_returns_to_zero():
+    # fixed normal: the bond is linear elastic, so undoing every increment undoes the load
+    rng = np.random.default_rng(11)
+    velocities = rng.normal(0.0, 1e-2, (50, 3))
+    spins = rng.normal(0.0, 1.0, (50, 3))
+    state = fresh_state()
+    peak = 0.0
+    for v, w in zip(velocities, spins, strict=True):
+        state, _, _ = step(state, X, tuple(v), tuple(w))
+        peak = max(peak, max(abs(x) for x in state[:8]))
+    for v, w in zip(velocities[::-1], spins[::-1], strict=True):
+        state, _, _ = step(state, X, tuple(-v), tuple(-w))
+    # 100 additions of terms no larger than the peak: within 100 ulps of it
+    assert max(abs(x) for x in state[:8]) < 1e-13 * peak
+
+
+def test_beam_bond_with_the_same_stiffnesses_is_the_parallel_bond():
+    from granum.models.bond import beam_bond_update
+
+    stiffnesses = (NORMAL_STIFFNESS * AREA, SHEAR_STIFFNESS * AREA, SHEAR_STIFFNESS * POLAR,
+                   NORMAL_STIFFNESS * INERTIA)
+    rng = np.random.default_rng(5)
+    parallel = beam = fresh_state()
+    for k in range(1, 200):
+        normal = tuple(rotation_matrix((0.3, 1.0, 0.2), 1e-3 * k) @ np.array(X))
+        v, w = tuple(rng.normal(0.0, 1e-2, 3)), tuple(rng.normal(0.0, 1.0, 3))
+        spin = float(rng.normal())
+        parallel, sigma_p, tau_p = step(parallel, normal, v, w, spin)
+        out = beam_bond_update(*normal, *v, *w, spin, DT, *stiffnesses, BOND_RADIUS, *beam)
+        beam = out[:11]
+    # the two laws differ only in where the section multiplies the stiffness: a few ulps per
+    # step, 200 steps
+    assert np.allclose(beam, parallel, rtol=1e-12, atol=1e-12 * max(map(abs, parallel[:8])))
+    assert out[11] == pytest.approx(sigma_p, rel=1e-12)
+    assert out[12] == pytest.approx(tau_p, rel=1e-12)
