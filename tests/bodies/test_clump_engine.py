@@ -6,7 +6,6 @@ import pytest
 import granum as gr
 from granum.bodies import orientation
 from granum.bodies.template import ClumpTemplate
-from granum.case import CaseError
 from granum.errors import ConfigurationError
 from granum.io import checkpoint
 

@@ -41,28 +41,8 @@ from typing import ClassVar
 from numba import njit
 
 from ...errors import ConfigurationError, require_positive, require_range
+from .increment import bond_increment
 from .strength import DISTRIBUTIONS, check_spread
-
-
-@njit(cache=True, inline="always")
-def _carry_to_new_plane(vx, vy, vz, old_nx, old_ny, old_nz, nx, ny, nz, spin_angle):
-    """The in-plane vector rotated with the contact plane: tilt of the old normal onto the new
-    one (Rodrigues, division-free), then spin about the new normal (parallel_bond.py explains;
-    written out again here so this law's source calls no other module's compiled function)."""
-    kx = old_ny * nz - old_nz * ny
-    ky = old_nz * nx - old_nx * nz
-    kz = old_nx * ny - old_ny * nx
-    c = old_nx * nx + old_ny * ny + old_nz * nz
-    k_dot_v = (kx * vx + ky * vy + kz * vz) / (1.0 + c)
-    tx = c * vx + (ky * vz - kz * vy) + kx * k_dot_v
-    ty = c * vy + (kz * vx - kx * vz) + ky * k_dot_v
-    tz = c * vz + (kx * vy - ky * vx) + kz * k_dot_v
-    cos_spin = math.cos(spin_angle)
-    sin_spin = math.sin(spin_angle)
-    rx = cos_spin * tx + sin_spin * (ny * tz - nz * ty)
-    ry = cos_spin * ty + sin_spin * (nz * tx - nx * tz)
-    rz = cos_spin * tz + sin_spin * (nx * ty - ny * tx)
-    return rx, ry, rz
 
 
 @njit(cache=True)
@@ -74,34 +54,11 @@ def beam_bond_update(nx, ny, nz, vx, vy, vz, wx, wy, wz, normal_spin, dt,
     """One step of the beam bond; arguments and results as
     :func:`granum.models.bond.parallel_bond.parallel_bond_update`, with the four stiffnesses
     K_n, K_s (N/m), K_t, K_b (N m/rad) of :meth:`BeamBond.stiffnesses` in place of k̄_n, k̄_s."""
-    r2 = bond_radius * bond_radius
-    area = math.pi * r2
-    inertia = 0.25 * math.pi * r2 * r2
-    polar = 2.0 * inertia
-
-    spin_angle = normal_spin * dt
-    fsx, fsy, fsz = _carry_to_new_plane(shear_force_x, shear_force_y, shear_force_z,
-                                        old_nx, old_ny, old_nz, nx, ny, nz, spin_angle)
-    mbx, mby, mbz = _carry_to_new_plane(bending_moment_x, bending_moment_y, bending_moment_z,
-                                        old_nx, old_ny, old_nz, nx, ny, nz, spin_angle)
-
-    v_normal = vx * nx + vy * ny + vz * nz
-    w_normal = wx * nx + wy * ny + wz * nz
-    normal_force = normal_force - axial_stiffness * v_normal * dt  # Δu_n = -(v · n) dt
-    fsx -= shear_stiffness * (vx - v_normal * nx) * dt
-    fsy -= shear_stiffness * (vy - v_normal * ny) * dt
-    fsz -= shear_stiffness * (vz - v_normal * nz) * dt
-    twisting_moment = twisting_moment - twisting_stiffness * w_normal * dt
-    mbx -= bending_stiffness * (wx - w_normal * nx) * dt
-    mby -= bending_stiffness * (wy - w_normal * ny) * dt
-    mbz -= bending_stiffness * (wz - w_normal * nz) * dt
-
-    shear_magnitude = math.sqrt(fsx * fsx + fsy * fsy + fsz * fsz)
-    bending_magnitude = math.sqrt(mbx * mbx + mby * mby + mbz * mbz)
-    sigma_max = -normal_force / area + bending_magnitude * bond_radius / inertia
-    tau_max = shear_magnitude / area + abs(twisting_moment) * bond_radius / polar
-    return (normal_force, fsx, fsy, fsz, twisting_moment, mbx, mby, mbz, nx, ny, nz,
-            sigma_max, tau_max)
+    return bond_increment(nx, ny, nz, vx, vy, vz, wx, wy, wz, normal_spin, dt, axial_stiffness,
+                          shear_stiffness, twisting_stiffness, bending_stiffness, bond_radius,
+                          normal_force, shear_force_x, shear_force_y, shear_force_z,
+                          twisting_moment, bending_moment_x, bending_moment_y, bending_moment_z,
+                          old_nx, old_ny, old_nz)
 
 
 def shear_coefficient(poisson_ratio: float) -> float:

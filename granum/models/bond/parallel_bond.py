@@ -59,29 +59,8 @@ from typing import ClassVar
 from numba import njit
 
 from ...errors import ConfigurationError, require_positive, require_range
+from .increment import bond_increment
 from .strength import DISTRIBUTIONS, check_spread
-
-
-@njit(cache=True, inline="always")
-def _carry_to_new_plane(vx, vy, vz, old_nx, old_ny, old_nz, nx, ny, nz, spin_angle):
-    """A vector of the old contact plane rotated into the new one: tilt (old normal onto the new
-    one, Rodrigues) then spin about the new normal by ``spin_angle`` (module docstring)."""
-    # tilt: k = n_old × n_new (|k| = sin of the tilt), c = cos of the tilt
-    kx = old_ny * nz - old_nz * ny
-    ky = old_nz * nx - old_nx * nz
-    kz = old_nx * ny - old_ny * nx
-    c = old_nx * nx + old_ny * ny + old_nz * nz
-    k_dot_v = (kx * vx + ky * vy + kz * vz) / (1.0 + c)
-    tx = c * vx + (ky * vz - kz * vy) + kx * k_dot_v
-    ty = c * vy + (kz * vx - kx * vz) + ky * k_dot_v
-    tz = c * vz + (kx * vy - ky * vx) + kz * k_dot_v
-    # spin about n: v cos α + (n × v) sin α (v lies in the plane, so n (n · v) is zero)
-    cos_spin = math.cos(spin_angle)
-    sin_spin = math.sin(spin_angle)
-    rx = cos_spin * tx + sin_spin * (ny * tz - nz * ty)
-    ry = cos_spin * ty + sin_spin * (nz * tx - nx * tz)
-    rz = cos_spin * tz + sin_spin * (nx * ty - ny * tx)
-    return rx, ry, rz
 
 
 @njit(cache=True)
@@ -101,46 +80,17 @@ def parallel_bond_update(nx, ny, nz, vx, vy, vz, wx, wy, wz, normal_spin, dt,
     bending_moment_x, bending_moment_y, bending_moment_z, nx, ny, nz, sigma_max, tau_max)``:
     the new state (n to be stored as the next step's previous normal) and the peak stresses (Pa).
     """
-    # section of the cement disc, PC 2004 Eq. 11
+    # section of the cement disc, PC 2004 Eq. 11: the four stiffnesses k̄_n A, k̄_s A, k̄_s J,
+    # k̄_n I of the shared increment
     r2 = bond_radius * bond_radius
     area = math.pi * r2
     inertia = 0.25 * math.pi * r2 * r2
-    polar = 2.0 * inertia
-
-    spin_angle = normal_spin * dt
-    fsx, fsy, fsz = _carry_to_new_plane(shear_force_x, shear_force_y, shear_force_z,
-                                        old_nx, old_ny, old_nz, nx, ny, nz, spin_angle)
-    mbx, mby, mbz = _carry_to_new_plane(bending_moment_x, bending_moment_y, bending_moment_z,
-                                        old_nx, old_ny, old_nz, nx, ny, nz, spin_angle)
-
-    # relative motion split into normal and in-plane parts, PC 2004 Eq. 12
-    v_normal = vx * nx + vy * ny + vz * nz
-    w_normal = wx * nx + wy * ny + wz * nz
-    approach = -v_normal * dt
-    shear_x = (vx - v_normal * nx) * dt
-    shear_y = (vy - v_normal * ny) * dt
-    shear_z = (vz - v_normal * nz) * dt
-    twist = w_normal * dt
-    bend_x = (wx - w_normal * nx) * dt
-    bend_y = (wy - w_normal * ny) * dt
-    bend_z = (wz - w_normal * nz) * dt
-
-    normal_force = normal_force + normal_stiffness * area * approach
-    fsx -= shear_stiffness * area * shear_x
-    fsy -= shear_stiffness * area * shear_y
-    fsz -= shear_stiffness * area * shear_z
-    twisting_moment = twisting_moment - shear_stiffness * polar * twist
-    mbx -= normal_stiffness * inertia * bend_x
-    mby -= normal_stiffness * inertia * bend_y
-    mbz -= normal_stiffness * inertia * bend_z
-
-    # peak stresses at the rim, PC 2004 Eq. 14 (σ > 0 tensile)
-    shear_magnitude = math.sqrt(fsx * fsx + fsy * fsy + fsz * fsz)
-    bending_magnitude = math.sqrt(mbx * mbx + mby * mby + mbz * mbz)
-    sigma_max = -normal_force / area + bending_magnitude * bond_radius / inertia
-    tau_max = shear_magnitude / area + abs(twisting_moment) * bond_radius / polar
-    return (normal_force, fsx, fsy, fsz, twisting_moment, mbx, mby, mbz, nx, ny, nz,
-            sigma_max, tau_max)
+    return bond_increment(nx, ny, nz, vx, vy, vz, wx, wy, wz, normal_spin, dt,
+                          normal_stiffness * area, shear_stiffness * area,
+                          shear_stiffness * 2.0 * inertia, normal_stiffness * inertia,
+                          bond_radius, normal_force, shear_force_x, shear_force_y, shear_force_z,
+                          twisting_moment, bending_moment_x, bending_moment_y, bending_moment_z,
+                          old_nx, old_ny, old_nz)
 
 
 def section(bond_radius: float) -> tuple[float, float, float]:
