@@ -11,7 +11,7 @@ from numba import njit
 from granum.kernels.codes import WALL_CYLINDER, WALL_PLANE
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, forceinline=True, error_model="numpy")
 def wall_contact(kind, geometry, w, px, py, pz, radius):
     """Overlap, unit normal (particle → wall) and contact point of a sphere with wall ``w``.
 
