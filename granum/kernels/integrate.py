@@ -374,6 +374,17 @@ def first_bad(chunk_bad):
     return STATUS_DONE, -1
 
 
+@njit(cache=True, inline="always")
+def _largest(values):
+    """The largest entry of a non-empty 1-d array (by hand: Numba's generic ``max`` costs
+    ~0.4 s of a cold start)."""
+    largest = values[0]
+    for value in values[1:]:
+        if value > largest:
+            largest = value
+    return largest
+
+
 @njit(cache=True)
 def _checks(check_drift, dt, half_skin, particles, scratch):
     """(status, particle) after a step's particles moved: the first bad particle, else a
@@ -381,7 +392,7 @@ def _checks(check_drift, dt, half_skin, particles, scratch):
     status, bad = first_bad(scratch.chunk_bad)
     if bad >= 0:
         return status, bad
-    if check_drift and scratch.chunk_max.max() > half_skin * half_skin:
+    if check_drift and _largest(scratch.chunk_max) > half_skin * half_skin:
         fast = first_too_fast(particles.velocity, particles.radius, dt)
         if fast >= 0:
             return STATUS_TOO_FAST, fast

@@ -222,7 +222,17 @@ def late_particles(row_start, neighbors, chunk_rows):
                 for k in range(row_start[i], row_start[i + 1]):
                     if neighbors[k] >= end:
                         late[neighbors[k]] = 1
-    return late, np.flatnonzero(late)
+    # the indices by hand: np.flatnonzero compiles Numba's generic implementation (~0.3 s cold)
+    count = 0
+    for i in range(n):
+        count += late[i]
+    indices = np.empty(count, dtype=np.int64)
+    count = 0
+    for i in range(n):
+        if late[i]:
+            indices[count] = i
+            count += 1
+    return late, indices
 
 
 @njit(cache=True)  # serial: a set-up check, run once per insertion
