@@ -84,7 +84,9 @@ def place_in_region(radii, kind, region, lower, upper, existing_position, existi
     pr = np.empty(total)
     count = 0
     for e in range(existing_radius.shape[0]):
-        px[count] = existing_position[e]
+        # element by element: a row assignment compiles Numba's shape-mismatch message (~2 s)
+        for a in range(3):
+            px[count, a] = existing_position[e, a]
         pr[count] = existing_radius[e]
         index = 0
         for a in range(3):
