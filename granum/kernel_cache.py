@@ -9,7 +9,7 @@ tens of seconds compiling before the first step, which looks like a hang unless 
 
 The usual time: a cold compile of hertz + mindlin, the default laws, on the 2-core development
 machine (Numba 0.68, Python 3.11) from empty caches (benchmarks/compile_time.py, quiet machine):
-31 s to prepare and step, of which the pair loop is ~11 s (70 s and ~37 s before the laws were
+30 s to prepare and step, of which the pair loop is ~10 s (70 s and ~37 s before the laws were
 inlined by LLVM and absent features pruned, granum.models.contact.compose.Features); a second
 law combination in the same process then adds 14 s (42 s before; before the phase split
 ~77 s), since the law-independent phases
@@ -28,7 +28,7 @@ from pathlib import Path
 from .io import atomic
 
 #: seconds of a cold compile of the default laws on the (loaded) development machine (see above)
-USUAL_COMPILE_SECONDS = 31.0
+USUAL_COMPILE_SECONDS = 30.0
 MEMORY_FILE = "compile_seconds.json"
 
 

@@ -14,7 +14,7 @@ Compile time. The laws (``contact_force``) and the wall contact (``_wall_contact
 inlined into the pair loop by LLVM (``forceinline``), not copied into its Numba IR
 (``inline="always"``): Numba types, fuses and lowers a parallel loop's body several times, at
 a cost that grows faster than its size, and the three copies of the laws (pair, wall, mesh
-triangle) made the pair loop ~37 of a 74 s cold start; now ~11 s, at the same speed on the bed
+triangle) made the pair loop ~37 of a 74 s cold start; now ~10 s, at the same speed on the bed
 benchmark. The mesh contacts (``_mesh_forces``) are a plain call, made only for particles with
 triangles listed, and exist only in kernels composed with ``MESH_WALLS`` (a compile-time
 constant of the composed module, granum.models.contact.compose.Features). Speed comes from the

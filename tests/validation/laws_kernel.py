@@ -1,7 +1,7 @@
 """One compiled kernel for every engine test of the rolling, adhesion and cohesion laws.
 
 Each distinct combination of contact models compiles a kernel (loaded from the disk cache
-afterwards). Cold, a one-model kernel takes about 31 s here; this seven-model one took 5–9 min
+afterwards). Cold, a one-model kernel takes about 30 s here; this seven-model one took 5–9 min
 (2026-12: 5.3 min inside a suite run, 9.5 min alone) while the laws were copied into the pair
 loop's IR at each of their three call sites, and is still the longest single item of a cold
 `make test` (tests/conftest.py starts it first). The kernel's source depends on the
