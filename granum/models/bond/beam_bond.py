@@ -40,9 +40,9 @@ from typing import ClassVar
 
 from numba import njit
 
-from ...errors import ConfigurationError, require_positive, require_range
+from ...errors import require_positive, require_range
 from .increment import bond_increment
-from .strength import DISTRIBUTIONS, check_spread
+from .strength import BondStrengthParameters
 
 
 @njit(cache=True)
@@ -67,7 +67,7 @@ def shear_coefficient(poisson_ratio: float) -> float:
 
 
 @dataclass(frozen=True)
-class BeamBond:
+class BeamBond(BondStrengthParameters):
     """Parameters of the Timoshenko beam bond (module docstring).
 
     - ``youngs_modulus``: E of the bond material (Pa), > 0;
@@ -93,31 +93,17 @@ class BeamBond:
 
     def __post_init__(self):
         where = self.where
-        for key in ("youngs_modulus", "tensile_strength", "shear_strength"):
-            object.__setattr__(self, key, require_positive(f"{where}.{key}",
-                                                           getattr(self, key), "Pa"))
+        object.__setattr__(self, "youngs_modulus",
+                           require_positive(f"{where}.youngs_modulus", self.youngs_modulus, "Pa"))
         object.__setattr__(self, "poisson_ratio",
                            require_range(f"{where}.poisson_ratio", self.poisson_ratio, 0.0, 0.5,
                                          high_open=True))
-        object.__setattr__(self, "radius_multiplier",
-                           require_range(f"{where}.radius_multiplier", self.radius_multiplier,
-                                         0.0, 1.0, low_open=True))
-        if self.strength_distribution not in DISTRIBUTIONS:
-            raise ConfigurationError(f"{where}.strength_distribution",
-                                     self.strength_distribution,
-                                     f"one of: {', '.join(DISTRIBUTIONS)}")
-        object.__setattr__(self, "strength_spread",
-                           check_spread(f"{where}.strength_spread", self.strength_distribution,
-                                        self.strength_spread))
+        self._check_shared()
 
     @property
     def shear_modulus(self) -> float:
         """G = E / (2 (1 + ν)) (Pa)."""
         return self.youngs_modulus / (2.0 * (1.0 + self.poisson_ratio))
-
-    def bond_radius(self, radius_a: float, radius_b: float) -> float:
-        """R̄ = λ̄ min(R_A, R_B) (m)."""
-        return self.radius_multiplier * min(radius_a, radius_b)
 
     def shear_deformation(self, bond_radius: float, length: float) -> float:
         """Φ = 12 E I / (κ G A L²) (dimensionless; → 0 as L/R̄ grows)."""

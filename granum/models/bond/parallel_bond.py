@@ -58,9 +58,9 @@ from typing import ClassVar
 
 from numba import njit
 
-from ...errors import ConfigurationError, require_positive, require_range
+from ...errors import require_positive
 from .increment import bond_increment
-from .strength import DISTRIBUTIONS, check_spread
+from .strength import BondStrengthParameters
 
 
 @njit(cache=True)
@@ -101,7 +101,7 @@ def section(bond_radius: float) -> tuple[float, float, float]:
 
 
 @dataclass(frozen=True)
-class ParallelBond:
+class ParallelBond(BondStrengthParameters):
     """Parameters of the parallel bond (module docstring).
 
     - ``normal_stiffness``, ``shear_stiffness``: k̄_n, k̄_s, stiffness per area (Pa/m), > 0;
@@ -129,21 +129,7 @@ class ParallelBond:
 
     def __post_init__(self):
         where = self.where
-        for key, unit in (("normal_stiffness", "Pa/m"), ("shear_stiffness", "Pa/m"),
-                          ("tensile_strength", "Pa"), ("shear_strength", "Pa")):
+        for key in ("normal_stiffness", "shear_stiffness"):
             object.__setattr__(self, key, require_positive(f"{where}.{key}",
-                                                           getattr(self, key), unit))
-        object.__setattr__(self, "radius_multiplier",
-                           require_range(f"{where}.radius_multiplier", self.radius_multiplier,
-                                         0.0, 1.0, low_open=True))
-        if self.strength_distribution not in DISTRIBUTIONS:
-            raise ConfigurationError(f"{where}.strength_distribution",
-                                     self.strength_distribution,
-                                     f"one of: {', '.join(DISTRIBUTIONS)}")
-        object.__setattr__(self, "strength_spread",
-                           check_spread(f"{where}.strength_spread", self.strength_distribution,
-                                        self.strength_spread))
-
-    def bond_radius(self, radius_a: float, radius_b: float) -> float:
-        """R̄ = λ̄ min(R_A, R_B) (m)."""
-        return self.radius_multiplier * min(radius_a, radius_b)
+                                                           getattr(self, key), "Pa/m"))
+        self._check_shared()

@@ -27,7 +27,7 @@ import math
 import numpy as np
 from numba import njit
 
-from ...errors import ConfigurationError, require_positive
+from ...errors import ConfigurationError, require_positive, require_range
 
 INTACT, TENSILE, SHEAR = 0, 1, 2
 DISTRIBUTIONS = ("constant", "normal", "weibull")
@@ -95,3 +95,30 @@ def sample_strengths(mean: float, count: int, distribution: str = "constant",
         values[bad] = generator.normal(mean, spread * mean, int(bad.sum()))
         bad = values <= 0.0
     return values
+
+
+class BondStrengthParameters:
+    """What every bond law's parameters share (a mixin of their frozen dataclasses): the mean
+    tensile and shear strengths (Pa, > 0), the radius multiplier λ̄ in (0, 1] with
+    R̄ = λ̄ min(R_A, R_B), and the strength distribution with its spread (module docstring)."""
+
+    def _check_shared(self) -> None:
+        """Validate the shared fields (called from the law's ``__post_init__``)."""
+        where = self.where
+        for key in ("tensile_strength", "shear_strength"):
+            object.__setattr__(self, key, require_positive(f"{where}.{key}",
+                                                           getattr(self, key), "Pa"))
+        object.__setattr__(self, "radius_multiplier",
+                           require_range(f"{where}.radius_multiplier", self.radius_multiplier,
+                                         0.0, 1.0, low_open=True))
+        if self.strength_distribution not in DISTRIBUTIONS:
+            raise ConfigurationError(f"{where}.strength_distribution",
+                                     self.strength_distribution,
+                                     f"one of: {', '.join(DISTRIBUTIONS)}")
+        object.__setattr__(self, "strength_spread",
+                           check_spread(f"{where}.strength_spread", self.strength_distribution,
+                                        self.strength_spread))
+
+    def bond_radius(self, radius_a: float, radius_b: float) -> float:
+        """R̄ = λ̄ min(R_A, R_B) (m)."""
+        return self.radius_multiplier * min(radius_a, radius_b)
