@@ -55,6 +55,7 @@ def test_the_kernels_in_use_are_cached_after_a_run():
 def test_an_uncompiled_kernel_is_announced_with_its_laws_and_then_ready(tmp_path,
                                                                          monkeypatch):
     monkeypatch.setattr(kernel_cache, "kernel_cached", lambda module: False)
+    monkeypatch.setattr(kernel_cache, "phases_cached", lambda module: False)
     monkeypatch.setattr(kernel_cache, "_folder", lambda folder=None: tmp_path)
     stream = io.StringIO()
     sim = gr.Simulation.from_case(small_case(run={"steps": 60}))
@@ -68,8 +69,12 @@ def test_an_uncompiled_kernel_is_announced_with_its_laws_and_then_ready(tmp_path
     assert notice < ready < progress[0]
     # the time measured is kept and quoted next time
     seconds, source = kernel_cache.usual_seconds(tmp_path)
-    assert source == "the last cold compile on this machine" and seconds >= 0
-    assert f"about {seconds:.0f} s (the last cold compile" in kernel_cache.compile_notice(sim)
+    assert source == "the last such compile on this machine" and seconds >= 0
+    assert f"about {seconds:.0f} s (the last such compile" in kernel_cache.compile_notice(sim)
+    # a law kernel whose phases are cached is quoted from its own memory
+    monkeypatch.setattr(kernel_cache, "phases_cached", lambda module: True)
+    assert (f"about {kernel_cache.USUAL_LAW_SECONDS:.0f} s (measured on a 2-core machine)"
+            in kernel_cache.compile_notice(sim))
 
 
 def _files(folder: Path) -> set[str]:
@@ -120,6 +125,7 @@ def test_progress_without_an_output_folder_goes_to_the_stream(tmp_path):
 
 def test_progress_without_an_output_folder_announces_a_compile(monkeypatch, tmp_path):
     monkeypatch.setattr(kernel_cache, "kernel_cached", lambda module: False)
+    monkeypatch.setattr(kernel_cache, "phases_cached", lambda module: False)
     monkeypatch.setattr(kernel_cache, "_folder", lambda folder=None: tmp_path)
     sim = gr.Simulation.from_case(small_case())
     stream = io.StringIO()
