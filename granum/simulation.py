@@ -22,6 +22,7 @@ import numpy as np
 from . import guards, slots
 from .bodies import clumps as clump_api
 from .bodies.state import BodyState
+from .bonding.bond_set import BOND_TIME_STEP_FRACTION, BondSet
 from .domain import Box
 from .errors import (
     ConfigurationError,
@@ -198,6 +199,10 @@ class Simulation:
         self._restart_owners = slots.SlotOwners()
         self._restart_owners.register(slots.Attributes(self, self._RESTART_STATE))
         self._restart_owners.register(self.bodies)
+        # bonds of the bonded particle model (granum.bonding): keyed by slot, checkpointed
+        self.bonds = BondSet(self.particles)
+        self.particles.owners.register(self.bonds)
+        self._restart_owners.register(self.bonds)
         self.time = 0.0
         self.step = 0
         # simulated time follows from the step count (see _time_at), never from a sum of chunk
@@ -477,6 +482,18 @@ class Simulation:
         self._prepared = False
         return ids
 
+    def add_bonds(self, law, pairs=None, particles=None, tolerance: float = 0.05,
+                  damping_ratio: float = 0.0, seed: int | None = None) -> np.ndarray:
+        """Bond particles with a bond law (granum.ParallelBond, granum.BeamBond): the pairs of
+        particle ids ``pairs`` (P, 2), or every two of the ids ``particles`` (default: all)
+        whose surfaces are at most ``tolerance`` × the smaller radius apart. ``damping_ratio``:
+        viscous damping of each bond mode as a fraction of critical (0: none). Strengths are
+        drawn from the law's distribution with ``seed`` (None: from the simulation's seed).
+        Returns the new bonds' rows of ``self.bonds`` (granum.bonding.BondSet)."""
+        from .bonding.api import add_bonds
+
+        return add_bonds(self, law, pairs, particles, tolerance, damping_ratio, seed)
+
     def _insert_clumps(self, template, position, orientation, material, velocity=None):
         """Add clumps during a run (factories), keeping every contact history."""
         prepared = self._prepared
@@ -616,7 +633,7 @@ class Simulation:
 
     def _kernel_bundles(self, offset: int) -> tuple:
         """The kernels' bundles (granum.kernels.bundles): particles, bodies, pairs, walls, mesh,
-        motion (tables from step ``offset`` of the planned chunk), scratch."""
+        motion (tables from step ``offset`` of the planned chunk), scratch, bonds."""
         s = self.particles
         particles = bundles.Particles(s.position, s.velocity, s.angular_velocity, s.force,
                                       s.torque, s.radius, s.mass, s.inv_mass, s.inv_inertia,
@@ -624,12 +641,17 @@ class Simulation:
         bodies_bundle = self.bodies.bundle()
         walls = bundles.Walls(self._wall_kind, self._wall_geometry, self._wall_motion,
                               self._wall_material, *self._wall_list, self._wall_load)
+        extra = (self._external.force, self._external.torque)
+        if len(self.bonds):  # the bond pass writes the slot, the external loads added in
+            bonds = self.bonds.bundle(*extra)
+            extra = self.bonds.pass_slot()
+        else:
+            bonds = bundles.empty_bonds(len(s))
         scratch = bundles.Scratch(self._force_buffer, self._torque_buffer, self._wall_buffer,
                                   self._chunk_max, self._chunk_contacts, self._chunk_bad,
-                                  self._chunk_rows, *self._late, self._external.force,
-                                  self._external.torque)
+                                  self._chunk_rows, *self._late, *extra)
         return (particles, bodies_bundle, bundles.Pairs(*self._nlist), walls,
-                self._walls.mesh_arrays(), self._walls.motion_arrays(offset), scratch)
+                self._walls.mesh_arrays(), self._walls.motion_arrays(offset), scratch, bonds)
 
     # -- extra force passes (granum.passes) ------------------------------------------------
     def set_external_load(self, force=None, torque=None) -> None:
@@ -720,12 +742,16 @@ class Simulation:
 
     @property
     def dt(self) -> float:
-        """The time step in use (s)."""
+        """The time step in use (s): with bonds, also within their stability limit
+        (granum.bonding.bond_set.BondSet.critical_time_step; by default
+        BOND_TIME_STEP_FRACTION of it)."""
         rayleigh = self.rayleigh_time_step()
         if self.dt_requested is None:
             if rayleigh == math.inf:
                 raise TimeStepError("dt: no particles yet, so no Rayleigh time step; give dt")
-            return self.time_step_fraction * rayleigh
+            return min(self.time_step_fraction * rayleigh,
+                       BOND_TIME_STEP_FRACTION * self.bonds.critical_time_step())
+        self.bonds.check_time_step(self.dt_requested, self.allow_large_time_step)
         if self.dt_requested > rayleigh and not self.allow_large_time_step:
             raise TimeStepError(
                 f"dt = {self.dt_requested:.4g} s is above the Rayleigh time step "
@@ -773,11 +799,12 @@ class Simulation:
 
     def _needed_features(self) -> Features:
         """What the step must compile code for (granum.models.contact.compose.Features): clumps
-        (present, or a factory that makes them), moving walls, mesh walls."""
+        (present, or a factory that makes them), moving walls, mesh walls, bonds."""
         return Features(
             clumps=len(self.bodies) > 0 or any(f.shape is not None for f in self._factories),
             moving_walls=any(w.motion is not None for w in self.walls),
-            mesh_walls=any(w.kind == codes.WALL_MESH for w in self.walls))
+            mesh_walls=any(w.kind == codes.WALL_MESH for w in self.walls),
+            bonds=len(self.bonds) > 0)
 
     def _cover_features(self) -> None:
         """Before a chunk of steps: a feature that appeared since the kernel was chosen (a
@@ -1095,6 +1122,8 @@ class Simulation:
                 self._leapfrog_started = True
             self._walls.reached(done + steps, status == codes.STATUS_REBUILD,
                                 self._kernel_moves_walls)
+            if len(self.bonds):  # bonds broken in step k of this call ended at self.step + k + 1
+                self.bonds.collect(lambda k, first=self.step: self._time_at(first + k + 1))
             done += steps
             self.step += steps
             self.time = self._time_at(self.step)
@@ -1121,6 +1150,11 @@ class Simulation:
         return done
 
     # -- measurements -------------------------------------------------------------------------
+    @property
+    def bond_energy(self) -> float:
+        """Strain energy stored in the intact bonds (J; granum.bonding.BondSet.elastic_energy)."""
+        return self.bonds.elastic_energy()
+
     @property
     def kinetic_energy(self) -> float:
         """Translational kinetic energy Σ ½ m v² (J) of the bodies: lone spheres and clumps

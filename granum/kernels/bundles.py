@@ -138,3 +138,37 @@ class Scratch(NamedTuple):
     late_list: np.ndarray  # (L,) int64
     extra_force: np.ndarray  # (N, 3) or (0, 3) N
     extra_torque: np.ndarray  # (N, 3) or (0, 3) N m
+
+
+class Bonds(NamedTuple):
+    """Bonds of the bonded particle model (granum.kernels.bonds), indexed by bond; a broken bond
+    keeps its row (``broken`` > 0) and carries nothing. ``particle_bonds[particle_start[i]:
+    particle_start[i + 1]]`` lists particle i's bonds as 2 b + side (side 1: i is the bond's B).
+    ``base_force``/``base_torque``: the host's external loads (granum.passes), which the pass
+    adds to the bond loads in the pass slot, or (0, 3)."""
+
+    pair: np.ndarray  # (B, 2) int64 particle slots A, B
+    stiffness: np.ndarray  # (B, 4) K_n, K_s (N/m), K_t, K_b (N m/rad)
+    damping: np.ndarray  # (B, 4) c_n, c_s (N s/m), c_t, c_b (N m s/rad)
+    radius: np.ndarray  # (B,) bond radius, m
+    strength: np.ndarray  # (B, 2) tensile and shear strength, Pa
+    state: np.ndarray  # (B, STATE_WIDTH) stored forces and moments, last normal
+    stress: np.ndarray  # (B, 2) peak tensile and shear stress of the last update, Pa
+    broken: np.ndarray  # (B,) int64: 0 intact, 1 tensile, 2 shear
+    break_step: np.ndarray  # (B,) int64 step of the chunk it broke in, -1 intact
+    break_point: np.ndarray  # (B, 3) where it broke, m
+    load: np.ndarray  # (B, LOAD_WIDTH) scratch: force on B, torques on A and B
+    particle_start: np.ndarray  # (N + 1,) int64
+    particle_bonds: np.ndarray  # (2 B,) int64
+    base_force: np.ndarray  # (N, 3) or (0, 3) N
+    base_torque: np.ndarray  # (N, 3) or (0, 3) N m
+
+
+def empty_bonds(n_particles: int = 0) -> Bonds:
+    """A Bonds bundle with no bond."""
+    v = np.zeros((0, 3))
+    i = np.zeros(0, dtype=np.int64)
+    return Bonds(np.zeros((0, 2), dtype=np.int64), np.zeros((0, 4)), np.zeros((0, 4)),
+                 np.zeros(0), np.zeros((0, 2)), np.zeros((0, 11)), np.zeros((0, 2)), i,
+                 i.copy(), v, np.zeros((0, 9)), np.zeros(n_particles + 1, dtype=np.int64),
+                 i.copy(), v.copy(), v.copy())

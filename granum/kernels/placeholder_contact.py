@@ -14,6 +14,8 @@ SHORTENED_LEVER = True
 # Whether the case has mesh walls: the composed module sets it (no mesh: the pair loop's
 # mesh contact code is pruned before typing); the stand-in keeps it.
 MESH_WALLS = True
+# Whether the case has bonds: the composed module sets it (no bonds: the bond pass is pruned).
+BONDS = True
 
 
 @njit(cache=True)

@@ -73,6 +73,7 @@ import math
 import numpy as np
 from numba import njit, prange
 
+from granum.kernels.bonds import bond_loads
 from granum.kernels.codes import (
     PAIR_LEVER_COLUMN,
     PAIR_REACH_COLUMN,
@@ -94,6 +95,7 @@ from granum.kernels.integrate import (  # noqa: F401 (re-exported: granum.guards
 )
 from granum.kernels.mesh import gather_candidates, match_history, select_contacts, store_contacts
 from granum.kernels.placeholder_contact import (  # granum:contact-import
+    BONDS,  # granum:contact-import
     MESH_WALLS,  # granum:contact-import
     SHORTENED_LEVER,  # granum:contact-import
     contact_force,  # granum:contact-import
@@ -102,7 +104,7 @@ from granum.kernels.walls import wall_contact
 
 # The bundles ``advance`` and ``compute_forces`` take after the scalars (granum.kernels.bundles;
 # the host checks for "mesh" and "motion" to know that this kernel poses walls itself).
-ADVANCE_EXTRAS = ("particles", "bodies", "pairs", "walls", "mesh", "motion", "scratch")
+ADVANCE_EXTRAS = ("particles", "bodies", "pairs", "walls", "mesh", "motion", "scratch", "bonds")
 
 
 @njit(cache=True, inline="always")
@@ -491,7 +493,8 @@ def _mesh_forces(i, c, dt, xi, yi, zi, ri, mi, mat_i, velocity, angular_velocity
 
 @njit(cache=True)
 def advance(n_steps, resume_after_drift, first_leapfrog_step, integrator, dt, gravity,
-            half_skin, pair_props, particles, bodies, pairs, walls, mesh, motion, scratch):
+            half_skin, pair_props, particles, bodies, pairs, walls, mesh, motion, scratch,
+            bonds):
     """Advance up to ``n_steps`` steps (the bundles of granum.kernels.bundles).
 
     Moving walls are put at their pose of row k of the motion tables at step k, right after
@@ -513,6 +516,10 @@ def advance(n_steps, resume_after_drift, first_leapfrog_step, integrator, dt, gr
     if n_steps < 0:
         particles.force[:] = 0.0
         particles.torque[:] = 0.0
+        if BONDS:  # the stored bond loads as they are: nothing has moved
+            if bonds.pair.shape[0] > 0:
+                bond_loads(no, n_steps, dt, particles, bonds, scratch.extra_force,
+                           scratch.extra_torque)
         _pair_forces(dt, no, no, verlet, gravity, pair_props, particles, pairs, walls, mesh,
                      scratch)
         total_loads(verlet, dt, gravity, particles, bodies, walls, scratch)
@@ -526,6 +533,10 @@ def advance(n_steps, resume_after_drift, first_leapfrog_step, integrator, dt, gr
             return 0, status, bad
     for step in range(n_steps):
         last = step == n_steps - 1
+        if BONDS:  # a compile-time constant of the composed module
+            if bonds.pair.shape[0] > 0:
+                bond_loads(yes, step, dt, particles, bonds, scratch.extra_force,
+                           scratch.extra_torque)
         _pair_forces(dt, yes, not last, integrator, gravity, pair_props, particles, pairs,
                      walls, mesh, scratch)
         status, bad = close_step(step, last, integrator, dt, gravity, half_skin, particles,
@@ -536,8 +547,8 @@ def advance(n_steps, resume_after_drift, first_leapfrog_step, integrator, dt, gr
 
 
 def compute_forces(dt, gravity, pair_props, particles, bodies, pairs, walls, mesh, motion,
-                   scratch):
+                   scratch, bonds):
     """Forces and torques for the current state without moving anything (start of a run):
     ``advance`` with ``n_steps`` = -1."""
     advance(-1, False, False, VELOCITY_VERLET, dt, gravity, 0.0, pair_props, particles, bodies,
-            pairs, walls, mesh, motion, scratch)
+            pairs, walls, mesh, motion, scratch, bonds)

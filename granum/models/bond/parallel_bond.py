@@ -133,3 +133,11 @@ class ParallelBond(BondStrengthParameters):
             object.__setattr__(self, key, require_positive(f"{where}.{key}",
                                                            getattr(self, key), "Pa/m"))
         self._check_shared()
+
+    def stiffnesses(self, bond_radius: float, length: float) -> tuple[float, float, float, float]:
+        """(K_n, K_s, K_t, K_b) = (k̄_n A, k̄_s A, k̄_s J, k̄_n I) of a bond of radius R̄
+        (PC 2004 Eq. 12; the length does not enter: the stiffnesses are per area of the disc),
+        what the engine's bond pass updates the bond with (granum.kernels.bonds)."""
+        area, inertia, polar = section(require_positive("bond.radius", bond_radius, "m"))
+        return (self.normal_stiffness * area, self.shear_stiffness * area,
+                self.shear_stiffness * polar, self.normal_stiffness * inertia)

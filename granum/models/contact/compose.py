@@ -22,7 +22,7 @@ import importlib.util
 import inspect
 import os
 import sys
-from dataclasses import dataclass
+from dataclasses import astuple, dataclass
 from pathlib import Path
 
 import numba
@@ -53,23 +53,24 @@ _OUTPUTS = {
 @dataclass(frozen=True)
 class Features:
     """What a case has that the step compiles code for only when present: clumps (the clump
-    update), moving walls (the wall poses) and mesh walls (the pair loop's mesh contacts). Each
+    update), moving walls (the wall poses), mesh walls (the pair loop's mesh contacts) and
+    bonds (the bond pass, granum.kernels.bonds). Each
     is a compile-time switch of the generated modules, so the code of an absent feature is
     pruned before Numba types it. The default has every feature (any case runs with it)."""
 
     clumps: bool = True
     moving_walls: bool = True
     mesh_walls: bool = True
+    bonds: bool = True
 
     def covers(self, other: Features) -> bool:
         """Whether a kernel compiled with these features runs a case that needs ``other``."""
         return all(mine or not theirs for mine, theirs in zip(
-            (self.clumps, self.moving_walls, self.mesh_walls),
-            (other.clumps, other.moving_walls, other.mesh_walls), strict=True))
+            astuple(self), astuple(other), strict=True))
 
     def union(self, other: Features) -> Features:
-        return Features(self.clumps or other.clumps, self.moving_walls or other.moving_walls,
-                        self.mesh_walls or other.mesh_walls)
+        return Features(*(mine or theirs for mine, theirs in zip(
+            astuple(self), astuple(other), strict=True)))
 
     @property
     def phases_suffix(self) -> str:
@@ -176,6 +177,7 @@ def generate_source(models: list[ContactModel], layout: Layout,
     shortened = any(model.lever_shortening() != 0.0 for model in models)
     out.append(f"SHORTENED_LEVER = {shortened}")
     out.append(f"MESH_WALLS = {features.mesh_walls}")
+    out.append(f"BONDS = {features.bonds}")
     out.append("")
     template = Path(stepper.__file__).read_text()
     template = "\n".join(line for line in template.splitlines() if _MARKER not in line)
@@ -214,9 +216,12 @@ def _source_fingerprint(models: list[ContactModel]) -> str:
 
 
 def _kernels_fingerprint() -> str:
-    """Hash of every kernel module (granum/kernels/*.py), Numba's and Python's versions."""
+    """Hash of every kernel module (granum/kernels/*.py) and of the bond laws they inline
+    (granum/models/bond/*.py, the bond pass's update), Numba's and Python's versions."""
     digest = hashlib.sha256()
-    for path in sorted((Path(__file__).resolve().parents[2] / "kernels").glob("*.py")):
+    package = Path(__file__).resolve().parents[2]
+    for path in sorted([*(package / "kernels").glob("*.py"),
+                        *(package / "models" / "bond").glob("*.py")]):
         digest.update(path.read_bytes())
     digest.update(numba.__version__.encode())
     digest.update(sys.version.encode())

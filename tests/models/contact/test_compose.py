@@ -65,17 +65,19 @@ def test_two_materials_with_different_models_in_one_run(glass, steel):
 
 def test_features_cover_and_join():
     every = compose.Features()
-    spheres = compose.Features(clumps=False, moving_walls=False, mesh_walls=False)
+    spheres = compose.Features(clumps=False, moving_walls=False, mesh_walls=False, bonds=False)
     assert every.covers(spheres) and not spheres.covers(every)
-    assert spheres.union(compose.Features(True, False, False)) == compose.Features(
-        True, False, False)
+    assert spheres.union(compose.Features(True, False, False, False)) == compose.Features(
+        True, False, False, False)
+    assert not spheres.covers(compose.Features(False, False, False, True))
 
 
 def test_an_absent_feature_is_a_false_switch_in_the_generated_source():
-    spheres = compose.Features(clumps=False, moving_walls=False, mesh_walls=False)
+    spheres = compose.Features(clumps=False, moving_walls=False, mesh_walls=False, bonds=False)
     models = [gr.HertzMindlin()]
     source = compose.generate_source(models, compose.layout_for(models), spheres)
     assert "MESH_WALLS = False" in source
+    assert "BONDS = False" in source
     assert f"from {compose.phases_name(spheres)} import" in source
     phases = compose.phases_module(spheres)
     text = open(phases.__file__).read()
@@ -98,7 +100,7 @@ def test_a_sphere_case_compiles_without_clumps_and_a_clump_added_later_gets_a_ke
     sim, bead = _bed_of_spheres()
     sim.run(steps=2)
     assert sim._features == compose.Features(clumps=False, moving_walls=False,
-                                             mesh_walls=False)
+                                             mesh_walls=False, bonds=False)
     dumbbell = ClumpTemplate([[-5e-4, 0, 0], [5e-4, 0, 0]], [6e-4, 6e-4])
     sim.add_clumps(dumbbell, [[0.012, 0.012, 0.012]], bead)
     height = float(sim.bodies.position[0, 2])
