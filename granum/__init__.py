@@ -71,3 +71,9 @@ __all__ += ["MeshWall", "TriangleMesh", "parts", "Translation", "Rotation", "Vib
 from .io.run_reader import Run, open_run  # noqa: E402
 
 __all__ += ["open_run", "Run"]
+
+# bonded particle model: bond laws (granum.models.bond) and the engine's bond set
+from .bonding.bond_set import BondSet  # noqa: E402
+from .models.bond import BeamBond, ParallelBond  # noqa: E402
+
+__all__ += ["BeamBond", "BondSet", "ParallelBond"]

@@ -352,6 +352,30 @@ class Simulation:
         self._prepared = False
         return ids
 
+    def fix_particles(self, ids, velocity=None, angular_velocity=None) -> None:
+        """Hold the particles with ``ids`` to a prescribed motion: their inverse mass and
+        inertia become 0, so no load changes their velocity, which is set to ``velocity`` and
+        ``angular_velocity`` ((3,) or (K, 3); default at rest). A clamp, a support, or the grip
+        of a tensile test that pulls at constant speed. Contacts and bonds still see their
+        real mass. Clump members are refused (fix the clump's body instead)."""
+        from .bonding.api import particle_slots
+
+        slots = particle_slots(self.particles, ids, "fix_particles.ids").reshape(-1)
+        s = self.particles
+        if (s.body[slots] >= 0).any():
+            raise ConfigurationError("fix_particles.ids", s.ids[slots[s.body[slots] >= 0][0]],
+                                     "ids of spheres that are their own body, not clump members")
+        for key, values, target in (("fix_particles.velocity", velocity, s.velocity),
+                                    ("fix_particles.angular_velocity", angular_velocity,
+                                     s.angular_velocity)):
+            values = np.zeros(3) if values is None else _numbers(key, values, "(3,) or (K, 3)")
+            if values.shape not in ((3,), (slots.size, 3)) or not np.all(np.isfinite(values)):
+                raise ConfigurationError(key, np.asarray(values).tolist(),
+                                         f"finite numbers of shape (3,) or ({slots.size}, 3)")
+            target[slots] = values
+        s.inv_mass[slots] = 0.0
+        s.inv_inertia[slots] = 0.0
+
     def _require_deformable(self, index: int, key: str) -> None:
         """Refuse a rigid material (``youngs_modulus = inf``) for particles: the Rayleigh time
         step and every contact stiffness of a rigid sphere are 0 or infinite (dt would be 0
@@ -482,17 +506,19 @@ class Simulation:
         self._prepared = False
         return ids
 
-    def add_bonds(self, law, pairs=None, particles=None, tolerance: float = 0.05,
-                  damping_ratio: float = 0.0, seed: int | None = None) -> np.ndarray:
+    def add_bonds(self, law, pairs=None, particles=None, materials=None,
+                  tolerance: float = 0.05, damping_ratio: float = 0.0,
+                  seed: int | None = None) -> np.ndarray:
         """Bond particles with a bond law (granum.ParallelBond, granum.BeamBond): the pairs of
         particle ids ``pairs`` (P, 2), or every two of the ids ``particles`` (default: all)
-        whose surfaces are at most ``tolerance`` × the smaller radius apart. ``damping_ratio``:
+        whose surfaces are at most ``tolerance`` × the smaller radius apart; ``materials``: only
+        pairs of that material, or of those two (a law per material pair). ``damping_ratio``:
         viscous damping of each bond mode as a fraction of critical (0: none). Strengths are
         drawn from the law's distribution with ``seed`` (None: from the simulation's seed).
         Returns the new bonds' rows of ``self.bonds`` (granum.bonding.BondSet)."""
         from .bonding.api import add_bonds
 
-        return add_bonds(self, law, pairs, particles, tolerance, damping_ratio, seed)
+        return add_bonds(self, law, pairs, particles, materials, tolerance, damping_ratio, seed)
 
     def _insert_clumps(self, template, position, orientation, material, velocity=None):
         """Add clumps during a run (factories), keeping every contact history."""
@@ -749,8 +775,10 @@ class Simulation:
         if self.dt_requested is None:
             if rayleigh == math.inf:
                 raise TimeStepError("dt: no particles yet, so no Rayleigh time step; give dt")
-            return min(self.time_step_fraction * rayleigh,
-                       BOND_TIME_STEP_FRACTION * self.bonds.critical_time_step())
+            dt = min(self.time_step_fraction * rayleigh,
+                     BOND_TIME_STEP_FRACTION * self.bonds.critical_time_step())
+            self.bonds.check_time_step(dt, self.allow_large_time_step)
+            return dt
         self.bonds.check_time_step(self.dt_requested, self.allow_large_time_step)
         if self.dt_requested > rayleigh and not self.allow_large_time_step:
             raise TimeStepError(

@@ -18,12 +18,15 @@ BOND_LAWS = (ParallelBond, BeamBond)
 DEFAULT_TOLERANCE = 0.05
 
 
-def add_bonds(sim, law, pairs=None, particles=None, tolerance: float = DEFAULT_TOLERANCE,
-              damping_ratio: float = 0.0, seed: int | None = None) -> np.ndarray:
+def add_bonds(sim, law, pairs=None, particles=None, materials=None,
+              tolerance: float = DEFAULT_TOLERANCE, damping_ratio: float = 0.0,
+              seed: int | None = None) -> np.ndarray:
     """Bonds with ``law`` between the particle ids ``pairs`` (P, 2), or, without pairs,
     between every two of the ids ``particles`` (default: all) whose surfaces are at most
     ``tolerance`` × the smaller radius apart (touching or overlapping spheres included).
-    Returns the new bonds' rows of ``sim.bonds``."""
+    ``materials``: one material (both spheres of it) or two (one sphere of each, either way
+    round), so that bonds across materials — a stalk's rind and pith — take a law of their
+    own. Returns the new bonds' rows of ``sim.bonds``."""
     if not isinstance(law, BOND_LAWS):
         raise ConfigurationError("bond.law", type(law).__name__,
                                  "a bond law: granum.ParallelBond or granum.BeamBond")
@@ -35,16 +38,18 @@ def add_bonds(sim, law, pairs=None, particles=None, tolerance: float = DEFAULT_T
     if pairs is None:
         from .pairs import bond_pairs
 
-        slots = np.arange(len(state)) if particles is None else _slots(
+        slots = np.arange(len(state)) if particles is None else particle_slots(
             state, particles, "bond.particles")
         found = bond_pairs(state.position[slots], state.radius[slots], tolerance)
         slot_pairs = slots[np.asarray(found, dtype=np.int64).reshape(-1, 2)]
     else:
-        if particles is not None:
-            raise ConfigurationError("bond", {"pairs": "...", "particles": "..."},
-                                     "pairs or particles, not both")
-        slot_pairs = _slots(state, pairs, "bond.pairs").reshape(-1, 2)
+        if particles is not None or materials is not None:
+            raise ConfigurationError("bond.pairs", "given with particles or materials",
+                                     "pairs, or particles and materials to search, not both")
+        slot_pairs = particle_slots(state, pairs, "bond.pairs").reshape(-1, 2)
         _check_pairs(state, slot_pairs, tolerance)
+    if materials is not None:
+        slot_pairs = slot_pairs[_of_materials(sim, slot_pairs, materials)]
     if slot_pairs.size == 0:
         raise ConfigurationError("bond.pairs", 0, "at least one pair of particles within "
                                  f"tolerance = {tolerance} of the smaller radius")
@@ -65,7 +70,19 @@ def add_bonds(sim, law, pairs=None, particles=None, tolerance: float = DEFAULT_T
     return rows
 
 
-def _slots(state, ids, key: str) -> np.ndarray:
+def _of_materials(sim, pairs: np.ndarray, materials) -> np.ndarray:
+    """Which pairs join the material(s) named (module docstring of add_bonds)."""
+    named = [materials] if isinstance(materials, str) or not isinstance(
+        materials, (list, tuple)) else list(materials)
+    if not 1 <= len(named) <= 2:
+        raise ConfigurationError("bond.materials", materials, "one material or two")
+    first, second = (sim._material_index(m) for m in (named * 2)[:2])
+    kind = sim.particles.material[pairs]
+    return (((kind[:, 0] == first) & (kind[:, 1] == second))
+            | ((kind[:, 0] == second) & (kind[:, 1] == first)))
+
+
+def particle_slots(state, ids, key: str) -> np.ndarray:
     """Slots of the particle ids ``ids`` (any shape), refusing unknown ids."""
     ids = np.asarray(ids)
     if ids.size and (ids.dtype.kind not in "iu" or is_boolean(ids.flat[0])):

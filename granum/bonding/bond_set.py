@@ -21,7 +21,7 @@ import math
 
 import numpy as np
 
-from ..errors import ConfigurationError, TimeStepError
+from ..errors import TimeStepError, require_range
 from ..kernels.bonds import LOAD_WIDTH, STATE_WIDTH
 from ..kernels.bundles import Bonds
 from ..models.bond.strength import SHEAR, TENSILE, sample_strengths
@@ -64,6 +64,18 @@ class BondSet:
                         "mode": np.zeros(0, dtype=np.int64), "ids": np.zeros((0, 2), np.int64)}
         self._csr = None
         self._extra = (_NO_ROWS, _NO_ROWS)
+        self._mass_damping = np.zeros(1)
+
+    @property
+    def mass_damping(self) -> float:
+        """γ (1/s): mass-proportional damping -γ m v, -γ I ω on every bonded particle
+        (granum.kernels.bonds), so quasi-static tests settle; 0 (default) for none."""
+        return float(self._mass_damping[0])
+
+    @mass_damping.setter
+    def mass_damping(self, value: float) -> None:
+        self._mass_damping = np.array([require_range("bond_damping.mass_damping", value, 0.0,
+                                                     math.inf, high_open=True, unit="1/s")])
 
     def __len__(self) -> int:
         return self.pair.shape[0]
@@ -123,7 +135,7 @@ class BondSet:
         if self._csr is None or self._csr[0].shape[0] != n + 1:
             self._csr = _bond_lists(self.pair, n)
         return Bonds(*(getattr(self, name) for name in _FIELDS), *self._csr, base_force,
-                     base_torque)
+                     base_torque, self._mass_damping)
 
     def pass_slot(self) -> tuple[np.ndarray, np.ndarray]:
         """The (N, 3) force and torque rows the bond pass writes (granum.passes), kept between
@@ -190,6 +202,12 @@ class BondSet:
         return 2.0 / math.sqrt(largest) if largest > 0.0 else math.inf
 
     def check_time_step(self, dt: float, allow_large: bool) -> None:
+        """TimeStepError if dt is above the bonds' stability limit, or above 2/γ of the mass
+        damping (explicit damping is stable for γ dt < 2)."""
+        if self.mass_damping * dt >= 2.0 and len(self):
+            raise TimeStepError(f"dt = {dt:.4g} s with bonds.mass_damping = "
+                                f"{self.mass_damping:.4g} 1/s: explicit damping needs "
+                                f"mass_damping × dt < 2; use dt < {2.0 / self.mass_damping:.4g} s")
         limit = self.critical_time_step()
         if dt > limit and not allow_large:
             raise TimeStepError(
@@ -217,6 +235,7 @@ class BondSet:
 
     def checkpoint_fields(self) -> dict:
         fields = {f"bonds.{name}": getattr(self, name) for name in (*_FIELDS, *_HOST_FIELDS)}
+        fields["bonds._mass_damping"] = self._mass_damping
         fields.update({f"bonds.records.{name}": self.records[name] for name in _RECORD_FIELDS})
         return fields
 
@@ -245,8 +264,3 @@ def _bond_lists(pair: np.ndarray, n: int) -> tuple[np.ndarray, np.ndarray]:
     start = np.zeros(n + 1, dtype=np.int64)
     np.cumsum(np.bincount(ends, minlength=n), out=start[1:])
     return start, codes[order]
-
-
-def law_error(key: str, law) -> ConfigurationError:
-    return ConfigurationError(key, type(law).__name__,
-                              "a bond law: granum.ParallelBond or granum.BeamBond")

@@ -26,7 +26,12 @@ two surfaces: at l_A = R_A + g/2 from A's centre and l_B = R_B + g/2 from B's, g
 v = (v_B + ω_B × (-l_B n)) - (v_A + ω_A × (l_A n)); the bond's force F on B acts there, so the
 torque on B about its centre is M + (-l_B n) × F, on A -M + (l_A n) × (-F).
 
-Damping. An optional viscous part, proportional to the relative velocity at the bond centre
+Damping. Mass-proportional damping of every bonded particle, -γ m v and -γ I ω
+(``bonds.mass_damping`` γ in 1/s, zero by default): the part of Rayleigh damping that acts on
+the slow, global modes of a bonded body (a bent straw, a loaded clod), so a quasi-static test
+settles in a few of its periods (a mode of angular frequency ω gets a damping ratio γ/(2ω)).
+It is explicit, on the velocity of the step before, and stable for γ dt < 2.
+And an optional viscous part per bond, proportional to the relative velocity at the bond centre
 (c_n, c_s in N s/m, c_t, c_b in N m s/rad, from a damping ratio on the host:
 granum.bonding.bond_set), is added to the applied loads but not to the stored elastic ones, so
 breakage sees the elastic stresses only; zero by default (PC 2004 damp the particles instead).
@@ -71,6 +76,9 @@ def bond_loads(update, step, dt, particles, bonds, extra_force, extra_torque):
     particle_bonds = bonds.particle_bonds
     base_force = bonds.base_force
     base_torque = bonds.base_torque
+    mass = particles.mass
+    inv_inertia = particles.inv_inertia
+    gamma = bonds.mass_damping[0]
     for b in prange(pair.shape[0]):
         if broken[b] != 0:
             for a in range(LOAD_WIDTH):
@@ -192,7 +200,18 @@ def bond_loads(update, step, dt, particles, bonds, extra_force, extra_torque):
             tx = base_torque[i, 0]
             ty = base_torque[i, 1]
             tz = base_torque[i, 2]
-        for q in range(particle_start[i], particle_start[i + 1]):
+        first = particle_start[i]
+        last = particle_start[i + 1]
+        if gamma > 0.0 and last > first:
+            fx -= gamma * mass[i] * velocity[i, 0]
+            fy -= gamma * mass[i] * velocity[i, 1]
+            fz -= gamma * mass[i] * velocity[i, 2]
+            if inv_inertia[i] > 0.0:
+                spin = gamma / inv_inertia[i]
+                tx -= spin * angular_velocity[i, 0]
+                ty -= spin * angular_velocity[i, 1]
+                tz -= spin * angular_velocity[i, 2]
+        for q in range(first, last):
             code = particle_bonds[q]
             b = code >> 1
             if code & 1:  # i is the bond's B

@@ -162,6 +162,7 @@ class Bonds(NamedTuple):
     particle_bonds: np.ndarray  # (2 B,) int64
     base_force: np.ndarray  # (N, 3) or (0, 3) N
     base_torque: np.ndarray  # (N, 3) or (0, 3) N m
+    mass_damping: np.ndarray  # (1,) 1/s, on every bonded particle
 
 
 def empty_bonds(n_particles: int = 0) -> Bonds:
@@ -171,4 +172,4 @@ def empty_bonds(n_particles: int = 0) -> Bonds:
     return Bonds(np.zeros((0, 2), dtype=np.int64), np.zeros((0, 4)), np.zeros((0, 4)),
                  np.zeros(0), np.zeros((0, 2)), np.zeros((0, 11)), np.zeros((0, 2)), i,
                  i.copy(), v, np.zeros((0, 9)), np.zeros(n_particles + 1, dtype=np.int64),
-                 i.copy(), v.copy(), v.copy())
+                 i.copy(), v.copy(), v.copy(), np.zeros(1))
