@@ -74,7 +74,7 @@ def fit_mesh(mesh_or_path, spheres: int = 10, seed: int = 0,
     longest side (16 to 256). ``seed``: the surface samples of the error estimate. The template
     has fewer spheres than asked where more would cover no further voxel (raise
     ``resolution``) or where refinement swallowed one; ``errors.spheres`` says how many."""
-    mesh = _checked_mesh(mesh_or_path, scale)
+    mesh = load_closed_mesh(mesh_or_path, scale)
     spheres = _checked_count(spheres)
     grid = _Voxels(mesh, _checked_resolution(resolution))
     return _fit(mesh, grid, spheres, seed, name or _name_of(mesh_or_path))
@@ -83,7 +83,7 @@ def fit_mesh(mesh_or_path, spheres: int = 10, seed: int = 0,
 def fit_errors(mesh_or_path, counts=(1, 5, 10, 20), seed: int = 0,
                resolution: int = DEFAULT_RESOLUTION, scale: float = 1.0) -> list[FitErrors]:
     """The fit's errors (FitErrors) for each sphere count in ``counts``, on one voxelisation."""
-    mesh = _checked_mesh(mesh_or_path, scale)
+    mesh = load_closed_mesh(mesh_or_path, scale)
     grid = _Voxels(mesh, _checked_resolution(resolution))
     return [_fit(mesh, grid, _checked_count(n), seed, "").errors for n in counts]
 
@@ -326,8 +326,10 @@ def _name_of(mesh_or_path) -> str:
     return Path(mesh_or_path).stem if isinstance(mesh_or_path, (str, Path)) else ""
 
 
-def _checked_mesh(mesh_or_path, scale: float):
-    """The mesh as a trimesh.Trimesh in m, or a ConfigurationError naming ``mesh`` and why."""
+def load_closed_mesh(mesh_or_path, scale: float = 1.0):
+    """The mesh as a trimesh.Trimesh in m, closed, consistently wound and outward facing, or a
+    ConfigurationError naming ``mesh`` and why. Shared by the clump fit and the bonded-body
+    packings (granum.bonding.packing.inside_mesh)."""
     import trimesh
 
     scale = require_positive("scale", scale)
