@@ -143,19 +143,21 @@ def aggregate(radius: float, sphere_radius: float, packing: str = "random_dense"
               seed: int = 0, **options) -> BondedBody:
     """A spherical soil aggregate (a clod) of ``radius`` centred at the origin: the spheres of
     a ``packing`` (a name of PACKINGS; options such as spread, solid_fraction, gap, tolerance
-    go to it) over the cube [−radius, radius]³ that lie wholly inside the ball. Clods are
-    crushed to calibrate a soil's bond strengths (compression between plates); a random dense
-    packing avoids the lattices' preferred cleavage planes. A sphere without a bond (a rattler
-    of the random packing) is kept: it sits loose in its cage, as loose grains do."""
+    go to it) whose centre lies in the ball, the rule of ``inside_mesh``: the spheres' volume
+    is close to the packing's solid fraction × the ball's, and the outermost spheres reach out
+    to radius + sphere_radius. Clods are crushed between plates to calibrate a soil's bond
+    strengths; a random dense packing avoids a lattice's preferred cleavage planes. A sphere
+    without a bond (a rattler of the random packing) is kept, as a loose grain."""
     radius = require_positive("radius", radius, "m")
     r = require_positive("sphere_radius", sphere_radius, "m")
     if r > radius * (1.0 + 1e-9):
         raise ConfigurationError("sphere_radius", r, f"at most the aggregate's radius = "
                                  f"{radius:.6g} m")
-    body = _packed(packing, (-radius,) * 3, (radius,) * 3, r, seed, options)
-    inside = np.linalg.norm(body.position, axis=1) + body.radius <= radius * (1.0 + 1e-9)
+    reach = radius + r  # centres reach the whole ball
+    body = _packed(packing, (-reach,) * 3, (reach,) * 3, r, seed, options)
+    inside = np.linalg.norm(body.position, axis=1) <= radius * (1.0 + 1e-9)
     if not inside.any():  # a lattice's first sphere sits in the cube's corner
-        raise ConfigurationError("sphere_radius", r, "small enough that one sphere of the "
+        raise ConfigurationError("sphere_radius", r, "small enough that a centre of the "
                                  "packing lies inside the aggregate (none does)")
     return body.subset(inside)
 

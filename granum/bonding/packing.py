@@ -37,8 +37,9 @@ RANDOM_TOLERANCE = 0.1  # a random packing's near-neighbours are spread over a w
 RANDOM_FRACTION = 0.55  # the default solid fraction of random_dense (box volume)
 MAX_RANDOM_FRACTION = 0.6  # overlap removal stalls above ~0.58 in a walled box (measured)
 _OVERLAP_GOAL = 0.005  # relaxation stops at 0.5 % of the smaller radius (the promise is 1 %)
-_MAX_PASSES = 5000
-_PUSH = 1.2  # over-relaxation of the overlap pushes: 624 passes instead of 968 at φ = 0.55
+_MAX_PASSES = 3000
+_MOMENTUM = 0.7  # 0.5: 960 passes, 0.7: 620, 0.85: no longer settles (φ = 0.55, measured)
+_RETRIES = 10  # a small box settles with fewer spheres: each retry drops 3 % of them
 
 
 @dataclass(frozen=True)
@@ -169,13 +170,14 @@ def random_dense(lower, upper, radius: float, spread: float = 0.0, seed: int = 0
     """A dense random packing filling ``solid_fraction`` of the box [lower, upper].
 
     Radii are uniform in ``radius`` × [1 − spread, 1 + spread] (``spread`` in [0, 0.5]). The
-    spheres are placed at random (seeded by ``seed``), then pushed apart: each pass moves both
-    spheres of every overlapping pair apart along their normal by 1.2 × half the overlap (a
-    Jacobi overlap removal, as in the "collective rearrangement" packings of Jodrey & Tory 1985,
-    Phys. Rev. A 32; He, Ekere & Cai 1999, Phys. Rev. E 60), until no pair overlaps by more
-    than 0.5 % of the smaller radius. Measured: φ = 0.55 (the default) of a 20-diameter box
-    settles in ~600 passes; φ = 0.58 does not settle in 2000 (the walls' loose layer),
-    hence ``solid_fraction`` ≤ 0.6. Raises FillError when the passes do not settle.
+    spheres are placed at random (seeded by ``seed``), then pushed apart until no pair overlaps
+    by more than 0.5 % of the smaller radius: a collective-rearrangement packing (Jodrey & Tory
+    1985, Phys. Rev. A 32, 2347; He, Ekere & Cai 1999, Phys. Rev. E 60, 7098), see
+    ``_push_apart``. Measured (20 diameters a side, 3 seeds): φ = 0.55 (the default) settles in
+    200–600 passes, φ = 0.58 does not settle in 3000 (the loose layer along the walls),
+    spread 0.3 settles at φ = 0.52. Where the passes do not settle (a box a few diameters wide)
+    the packing is tried again with 3 % fewer spheres, up to 10 times, so the body's solid
+    fraction (its volume / the box's) may fall below ``solid_fraction``; FillError after that.
     """
     lower, upper = _checked_region(lower, upper)
     radius = require_positive("radius", radius, "m")
@@ -190,8 +192,17 @@ def random_dense(lower, upper, radius: float, spread: float = 0.0, seed: int = 0
     radii = radius * (1.0 + spread * rng.uniform(-1.0, 1.0, count)) if spread > 0.0 \
         else np.full(count, radius)
     low, high = lower + radii[:, None], upper - radii[:, None]
-    position = low + (high - low) * rng.random((count, 3))
-    position = _push_apart(position, radii, low, high)
+    start = low + (high - low) * rng.random((count, 3))
+    for attempt in range(_RETRIES + 1):
+        keep = int(round(count * 0.97**attempt))
+        position = _push_apart(start[:keep], radii[:keep], low[:keep], high[:keep])
+        if position is not None:
+            radii = radii[:keep]
+            break
+    else:
+        raise FillError(f"random_dense: the overlaps did not fall below {_OVERLAP_GOAL:.1%} of "
+                        f"the smaller radius in {_MAX_PASSES} passes, even with "
+                        f"{1 - 0.97**_RETRIES:.0%} fewer spheres; lower solid_fraction")
     return BondedBody(position, radii, bond_pairs(position, radii, tolerance))
 
 
@@ -269,11 +280,16 @@ def _tilt() -> np.ndarray:
     return ry @ rx
 
 
-def _push_apart(position, radii, low, high) -> np.ndarray:
+def _push_apart(position, radii, low, high) -> np.ndarray | None:
+    """Overlap removal: each pass moves both spheres of every overlapping pair apart along
+    their normal by half the overlap, plus MOMENTUM × the previous pass's move (heavy-ball
+    gradient descent on Σ overlap²: 620 passes instead of 1700 at φ = 0.55, measured), the
+    centres held in their box. None when the overlaps do not settle within _MAX_PASSES."""
     from scipy.spatial import cKDTree
 
     count = len(radii)
     reach = 2.0 * float(radii.max())
+    velocity = np.zeros_like(position)
     for _ in range(_MAX_PASSES):
         pairs = cKDTree(position).query_pairs(reach, output_type="ndarray")
         if not len(pairs):
@@ -284,16 +300,17 @@ def _push_apart(position, radii, low, high) -> np.ndarray:
         smaller = np.minimum(radii[pairs[:, 0]], radii[pairs[:, 1]])
         if (overlap / smaller).max() <= _OVERLAP_GOAL:
             return position
-        push = np.where(overlap > 0.0, 0.5 * _PUSH * overlap, 0.0) \
-            / np.maximum(distance, 1e-12 * reach)
+        push = np.where(overlap > 0.0, 0.5 * overlap, 0.0) / np.maximum(distance, 1e-12 * reach)
         shift = offset * push[:, None]
         move = np.empty_like(position)
         for axis in range(3):  # bincount sums in index order: the same numbers every run
             move[:, axis] = np.bincount(pairs[:, 1], shift[:, axis], count) \
                 - np.bincount(pairs[:, 0], shift[:, axis], count)
-        position = np.clip(position + move, low, high)
-    raise FillError(f"random_dense: the overlaps did not fall below {_OVERLAP_GOAL:.1%} of the "
-                    f"smaller radius in {_MAX_PASSES} passes; lower solid_fraction")
+        velocity = _MOMENTUM * velocity + move
+        target = position + velocity
+        position = np.clip(target, low, high)
+        velocity[position != target] = 0.0  # a centre stopped by the box loses its momentum
+    return None
 
 
 def _lattice_body(position, radius, gap, tolerance) -> BondedBody:
