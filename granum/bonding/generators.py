@@ -135,8 +135,8 @@ def sheet(length: float, width: float, thickness: float, sphere_radius: float,
     if packing not in builders:
         raise UnknownNameError("sheet packing", str(packing), builders)
     half = 0.5 * sides["thickness"]
-    upper = (max(sides["length"], 2 * r), max(sides["width"], 2 * r), max(half, r))
-    return builders[packing]((0.0, 0.0, -upper[2]), upper, r, 0.0, tolerance)
+    return builders[packing]((0.0, 0.0, -half), (sides["length"], sides["width"], half), r,
+                             0.0, tolerance)
 
 
 def aggregate(radius: float, sphere_radius: float, packing: str = "random_dense",

@@ -42,7 +42,7 @@ _MOMENTUM = 0.7  # 0.5: 960 passes, 0.7: 620, 0.85: no longer settles (φ = 0.55
 _RETRIES = 10  # a small box settles with fewer spheres: each retry drops 3 % of them
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)  # arrays: compare bodies with numpy, field by field
 class BondedBody:
     """Spheres and the bonds between them, ready to be placed in a simulation.
 
