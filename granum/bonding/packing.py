@@ -173,11 +173,12 @@ def random_dense(lower, upper, radius: float, spread: float = 0.0, seed: int = 0
     spheres are placed at random (seeded by ``seed``), then pushed apart until no pair overlaps
     by more than 0.5 % of the smaller radius: a collective-rearrangement packing (Jodrey & Tory
     1985, Phys. Rev. A 32, 2347; He, Ekere & Cai 1999, Phys. Rev. E 60, 7098), see
-    ``_push_apart``. Measured (20 diameters a side, 3 seeds): φ = 0.55 (the default) settles in
-    200–600 passes, φ = 0.58 does not settle in 3000 (the loose layer along the walls),
-    spread 0.3 settles at φ = 0.52. Where the passes do not settle (a box a few diameters wide)
-    the packing is tried again with 3 % fewer spheres, up to 10 times, so the body's solid
-    fraction (its volume / the box's) may fall below ``solid_fraction``; FillError after that.
+    ``_push_apart``. Measured (8 and 10 diameters a side, 3 seeds): φ = 0.55 (the default)
+    settles in 200–620 passes, φ = 0.58 does not settle in 3000 (the loose layer along the
+    walls), spread 0.3 settles at φ = 0.52. Where the passes do not settle (a box a few
+    diameters wide) the packing is tried again with 3 % fewer spheres, up to 10 times, so the
+    body's solid fraction (its volume / the box's) may fall below ``solid_fraction`` (0.50 in
+    a box 4 diameters wide); FillError after that.
     """
     lower, upper = _checked_region(lower, upper)
     radius = require_positive("radius", radius, "m")

@@ -118,6 +118,14 @@ def test_random_dense_polydisperse():
     assert _max_overlap(body) <= 0.01
 
 
+def test_random_dense_small_box_retries_with_fewer_spheres():
+    # 4 diameters a side: 0.55 does not settle against the walls, so the retries drop spheres
+    # (3 % each) until it does; measured 0.499, hence the looser bound here
+    body = random_dense((0, 0, 0), (8, 8, 8), 1.0, seed=0)
+    assert 0.45 <= body.volume / 8**3 < 0.55
+    assert _max_overlap(body) <= 0.01
+
+
 def test_contains_matches_the_ball():
     mesh = trimesh.creation.icosphere(subdivisions=3)  # vertices on the unit sphere
     points = np.random.default_rng(1).uniform(-1.2, 1.2, (5000, 3))
