@@ -12,6 +12,7 @@ import numpy as np
 from ..errors import ConfigurationError, is_boolean, require_range
 from ..models.bond.beam_bond import BeamBond
 from ..models.bond.parallel_bond import ParallelBond
+from .pairs import pair_gaps
 
 BOND_LAWS = (ParallelBond, BeamBond)
 #: default largest gap between bonded surfaces, as a fraction of the smaller radius
@@ -100,7 +101,8 @@ def particle_slots(state, ids, key: str) -> np.ndarray:
 
 def _check_pairs(state, pairs: np.ndarray, tolerance: float) -> None:
     """Refuse a pair of one particle twice over, or of spheres farther apart than the
-    tolerance allows."""
+    tolerance allows (granum.bonding.pairs.check_pairs does the same for a body's sphere
+    indices; here the error names particle ids)."""
     same = np.flatnonzero(pairs[:, 0] == pairs[:, 1])
     if same.size:
         raise ConfigurationError(f"bond.pairs[{same[0]}]", state.ids[pairs[same[0]]].tolist(),
@@ -108,10 +110,8 @@ def _check_pairs(state, pairs: np.ndarray, tolerance: float) -> None:
     ordered = np.sort(pairs, axis=1)
     if np.unique(ordered, axis=0).shape[0] != ordered.shape[0]:
         raise ConfigurationError("bond.pairs", "a pair listed twice", "each pair once")
-    a, b = pairs[:, 0], pairs[:, 1]
-    gap = np.linalg.norm(state.position[b] - state.position[a], axis=1) - state.radius[a] - \
-        state.radius[b]
-    allowed = tolerance * np.minimum(state.radius[a], state.radius[b])
+    gap = pair_gaps(state.position, state.radius, pairs)
+    allowed = tolerance * np.minimum(state.radius[pairs[:, 0]], state.radius[pairs[:, 1]])
     far = np.flatnonzero(gap > allowed)
     if far.size:
         k = int(far[0])
