@@ -134,8 +134,12 @@ class BondSet:
         n = len(self.particles)
         if self._csr is None or self._csr[0].shape[0] != n + 1:
             self._csr = _bond_lists(self.pair, n)
-        return Bonds(*(getattr(self, name) for name in _FIELDS), *self._csr, base_force,
-                     base_torque, self._mass_damping)
+        arrays = {name: getattr(self, name) for name in _FIELDS}
+        if not self.damping.any():  # the kernel skips the damping terms
+            arrays["damping"] = self.damping[:0]
+        return Bonds(**arrays, particle_start=self._csr[0], particle_bonds=self._csr[1],
+                     base_force=base_force, base_torque=base_torque,
+                     mass_damping=self._mass_damping)
 
     def pass_slot(self) -> tuple[np.ndarray, np.ndarray]:
         """The (N, 3) force and torque rows the bond pass writes (granum.passes), kept between

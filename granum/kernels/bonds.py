@@ -33,8 +33,14 @@ settles in a few of its periods (a mode of angular frequency ω gets a damping r
 It is explicit, on the velocity of the step before, and stable for γ dt < 2.
 And an optional viscous part per bond, proportional to the relative velocity at the bond centre
 (c_n, c_s in N s/m, c_t, c_b in N m s/rad, from a damping ratio on the host:
-granum.bonding.bond_set), is added to the applied loads but not to the stored elastic ones, so
-breakage sees the elastic stresses only; zero by default (PC 2004 damp the particles instead).
+granum.bonding.bond_set; an empty array when no bond is damped), is added to the applied loads
+but not to the stored elastic ones, so breakage sees the elastic stresses only; zero by default
+(PC 2004 damp the particles instead).
+
+Cost. About 60-65 ns per intact bond and step on one core of the 2-core development machine
+(benchmarks/bonds.py), some 250 floating-point operations, four square roots, a sine and a
+cosine: arithmetic-bound (a full fast-math build gained only 15 %; fused multiply-adds, the
+``contract`` flag the pair loop also uses, 10 %, kept).
 """
 
 import math
@@ -51,7 +57,7 @@ STATE_WIDTH = 11
 LOAD_WIDTH = 9
 
 
-@njit(parallel=True, cache=True, error_model="numpy")
+@njit(parallel=True, cache=True, error_model="numpy", fastmath={"contract"})
 def bond_loads(update, step, dt, particles, bonds, extra_force, extra_torque):
     """The bond pass of one step (module docstring); a bond that fails records ``step`` (the
     index of the step in the host's chunk) and where it was, and carries nothing from then on.
@@ -79,6 +85,8 @@ def bond_loads(update, step, dt, particles, bonds, extra_force, extra_torque):
     mass = particles.mass
     inv_inertia = particles.inv_inertia
     gamma = bonds.mass_damping[0]
+    # no bond damped: an empty array (measured: the damping terms cost ~20 % of the pass)
+    damped = damping.shape[0] > 0
     for b in prange(pair.shape[0]):
         if broken[b] != 0:
             for a in range(LOAD_WIDTH):
@@ -89,11 +97,11 @@ def bond_loads(update, step, dt, particles, bonds, extra_force, extra_torque):
         dx = position[j, 0] - position[i, 0]
         dy = position[j, 1] - position[i, 1]
         dz = position[j, 2] - position[i, 2]
-        distance = math.sqrt(dx * dx + dy * dy + dz * dz)
-        nx = dx / distance
-        ny = dy / distance
-        nz = dz / distance
-        half_gap = 0.5 * (distance - radius[i] - radius[j])
+        inverse_distance = 1.0 / math.sqrt(dx * dx + dy * dy + dz * dz)
+        nx = dx * inverse_distance
+        ny = dy * inverse_distance
+        nz = dz * inverse_distance
+        half_gap = 0.5 * (1.0 / inverse_distance - radius[i] - radius[j])
         lever_a = radius[i] + half_gap
         lever_b = radius[j] + half_gap
         wax = angular_velocity[i, 0]
@@ -154,17 +162,17 @@ def bond_loads(update, step, dt, particles, bonds, extra_force, extra_torque):
             mbx = state[b, 5]
             mby = state[b, 6]
             mbz = state[b, 7]
-        # viscous part on the applied loads only (module docstring); F_n > 0 pushes B away
-        v_normal = vx * nx + vy * ny + vz * nz
-        w_normal = wx * nx + wy * ny + wz * nz
-        fn -= damping[b, 0] * v_normal
-        fsx -= damping[b, 1] * (vx - v_normal * nx)
-        fsy -= damping[b, 1] * (vy - v_normal * ny)
-        fsz -= damping[b, 1] * (vz - v_normal * nz)
-        mt -= damping[b, 2] * w_normal
-        mbx -= damping[b, 3] * (wx - w_normal * nx)
-        mby -= damping[b, 3] * (wy - w_normal * ny)
-        mbz -= damping[b, 3] * (wz - w_normal * nz)
+        if damped:  # viscous part on the applied loads only (module docstring)
+            v_normal = vx * nx + vy * ny + vz * nz
+            w_normal = wx * nx + wy * ny + wz * nz
+            fn -= damping[b, 0] * v_normal  # F_n > 0 pushes B away
+            fsx -= damping[b, 1] * (vx - v_normal * nx)
+            fsy -= damping[b, 1] * (vy - v_normal * ny)
+            fsz -= damping[b, 1] * (vz - v_normal * nz)
+            mt -= damping[b, 2] * w_normal
+            mbx -= damping[b, 3] * (wx - w_normal * nx)
+            mby -= damping[b, 3] * (wy - w_normal * ny)
+            mbz -= damping[b, 3] * (wz - w_normal * nz)
         # the force and moment on B at the bond centre
         fx = fn * nx + fsx
         fy = fn * ny + fsy
