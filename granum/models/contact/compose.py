@@ -22,7 +22,7 @@ import importlib.util
 import inspect
 import os
 import sys
-from dataclasses import astuple, dataclass
+from dataclasses import dataclass
 from pathlib import Path
 
 import numba
@@ -63,14 +63,18 @@ class Features:
     mesh_walls: bool = True
     bonds: bool = True
 
+    def _flags(self) -> tuple[bool, ...]:
+        # by hand, not dataclasses.astuple (a deep copy): asked before every chunk of steps
+        return self.clumps, self.moving_walls, self.mesh_walls, self.bonds
+
     def covers(self, other: Features) -> bool:
         """Whether a kernel compiled with these features runs a case that needs ``other``."""
         return all(mine or not theirs for mine, theirs in zip(
-            astuple(self), astuple(other), strict=True))
+            self._flags(), other._flags(), strict=True))
 
     def union(self, other: Features) -> Features:
         return Features(*(mine or theirs for mine, theirs in zip(
-            astuple(self), astuple(other), strict=True)))
+            self._flags(), other._flags(), strict=True)))
 
     @property
     def phases_suffix(self) -> str:
