@@ -36,7 +36,7 @@ import numpy as np
 
 from . import kernel_cache
 from .errors import ConfigurationError, GranumError
-from .io import atomic, checkpoint, run_folder, totals
+from .io import atomic, bond_output, checkpoint, run_folder, totals
 from .io.base import Writer
 from .io.checkpoint import Checkpoint
 from .io.figures import global_figures, wall_label
@@ -293,12 +293,17 @@ class Runner:
         for w in writers:
             w.start(sim, directory, resumed_from)
         written_at: dict[int, int] = {}
+        # bond_breaks.csv from the bond set's records (restored ones when resuming): written
+        # now, with every output and at the end (granum.io.bond_output)
+        breaks = bond_output.BreaksFile(directory)
+        breaks.write(sim, force=True)
 
         def write_due(force: bool = False):
             for index, (w, k) in enumerate(zip(writers, intervals, strict=True)):
                 if (force or sim.step % k == 0) and written_at.get(index) != sim.step:
                     w.write(sim)
                     written_at[index] = sim.step
+                    breaks.write(sim)
 
         for message in warnings:
             self.stream.write(f"granum: warning: {message}\n")
@@ -349,6 +354,7 @@ class Runner:
             progress.close()
         for w in writers:
             w.finish(sim)
+        breaks.write(sim)
         checkpoint.save(sim, directory / checkpoint.FILE_NAME, self.case_hash, self.case_text)
         summary = self.summary(sim, writers, started, target, resumed_from, interrupted)
         atomic.write_text(directory / SUMMARY, json.dumps(summary, indent=2) + "\n")
@@ -378,6 +384,8 @@ class Runner:
         files = [SUMMARY, checkpoint.FILE_NAME]
         for w in writers:
             files += [f for f in w.files() if f not in files]
+        if bond_output.has_bonds(sim):
+            files.append(bond_output.FILE_NAME)
         summary = {
             "case": self.case_path,
             "case_hash": self.case_hash,
@@ -404,6 +412,7 @@ class Runner:
             "materials": [m.name for m in sim.materials],
             "final": final,
             **totals.summary_entries(sim),
+            **bond_output.summary_entries(sim),
             "files": files,
         }
         summary["units"] = numeric_units(summary)

@@ -10,14 +10,15 @@ from .base import Writer
 from .checkpoint import Checkpoint, CheckpointError
 from .csv_series import SeriesCSV
 from .vtk_bodies import BodyVTK
+from .vtk_bonds import BondVTK
 from .vtk_contacts import ContactVTK
 from .vtk_particles import ParticleVTK
 from .vtk_walls import WallVTK
 
 WRITERS: dict[str, type[Writer]] = {
-    cls.type: cls for cls in (ParticleVTK, BodyVTK, WallVTK, ContactVTK, SeriesCSV,
+    cls.type: cls for cls in (ParticleVTK, BodyVTK, WallVTK, ContactVTK, BondVTK, SeriesCSV,
                              Checkpoint)
 }
 
-__all__ = ["Writer", "ParticleVTK", "BodyVTK", "WallVTK", "ContactVTK", "SeriesCSV", "Checkpoint",
-           "CheckpointError", "OutputError", "WRITERS"]
+__all__ = ["Writer", "ParticleVTK", "BodyVTK", "WallVTK", "ContactVTK", "BondVTK", "SeriesCSV",
+           "Checkpoint", "CheckpointError", "OutputError", "WRITERS"]

@@ -22,8 +22,11 @@ def wall_label(index: int, wall) -> str:
 
 
 def global_figures(simulation) -> dict:
-    """Time, step, energies (J), contact count, particle count, mass in the domain (kg) and
-    each wall's force (N) and torque (N·m)."""
+    """Time, step, energies (J), contact count, particle count, mass in the domain (kg), the
+    bonds' breakage count and strain energy (J) where the case has bonds
+    (:mod:`granum.io.bond_output`) and each wall's force (N) and torque (N·m)."""
+    from .bond_output import bond_figures
+
     out = {
         "time": float(simulation.time),
         "step": int(simulation.step),
@@ -33,6 +36,7 @@ def global_figures(simulation) -> dict:
         "potential_energy": simulation.potential_energy,
         "contact_count": simulation.contact_count,
         "mass_in_domain": mass_in_domain(simulation),
+        **bond_figures(simulation),
     }
     for index, wall in enumerate(simulation.walls):
         label = wall_label(index, wall)

@@ -266,6 +266,21 @@ class ContactFrame(Frame):
         return self.count
 
 
+class BondFrame(ContactFrame):
+    """Bonds at one output step (``bonds.pvd``, granum.io.vtk_bonds), one row per bond:
+    ``pairs`` (n, 2) the particle ids, ``count``, ``intact`` (bool), and every cell field by
+    name (``frame["normal_force"]``, ``frame["tensile_stress"]``, ``frame["mode"]``, ...); a
+    frame without bonds has count 0 (its marker cell is left out)."""
+
+    @property
+    def intact(self) -> np.ndarray:
+        return self["intact"].astype(bool)
+
+    @property
+    def on_wall(self) -> np.ndarray:  # a bond joins two particles
+        return np.zeros(self.count, dtype=bool)
+
+
 class FrameSeries:
     """The frames of one ``.pvd`` series: ``len``, ``times``, ``steps``, ``series[i]`` (negative
     counts from the end), ``at(time)`` (nearest frame), iteration (over the frames listed when

@@ -3,6 +3,7 @@ an earlier one (its checkpoint above all) and ``--overwrite`` deletes only granu
 
 A run's files have fixed names: ``summary.json``, ``checkpoint.h5``, ``case.yaml`` (the copy
 of the case the Runner writes when the run starts), ``series.csv`` (with ``series.meta.json``),
+``bond_breaks.csv`` (a case with bonds),
 and for each frame writer ``<prefix>.pvd`` with its frames
 ``<prefix>/<prefix>_<10-digit step>.vtu`` (:func:`granum.io.pvd.frame_name`). Anything else in
 the folder — a user's notes, their own post-processing, and the case file being run when it
@@ -34,10 +35,11 @@ class OccupiedFolderError(GranumError):
 def _names() -> tuple[list[str], list[str]]:
     """(file names, frame prefixes) that granum's writers produce."""
     from . import WRITERS
+    from .bond_output import FILE_NAME as BOND_BREAKS
     from .checkpoint import FILE_NAME
     from .frames import FrameSeriesWriter
 
-    names = [SUMMARY, FILE_NAME, CASE_COPY]
+    names = [SUMMARY, FILE_NAME, CASE_COPY, BOND_BREAKS]
     prefixes = []
     for writer in WRITERS.values():
         if issubclass(writer, FrameSeriesWriter):

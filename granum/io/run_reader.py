@@ -8,6 +8,8 @@
     frame.position, frame.velocity, frame.ids, frame["force"]
     run.wall_loads["hopper"]        # time, force_x … torque_z of one wall
     run.contacts[-1].pairs          # particle ids of each contact in the last contact frame
+    run.bonds[-1]["normal_force"]   # a bonded case: the bonds of the last bond frame
+    run.bond_breaks                 # time, x, y, z, mode, first, second of every breakage
     run.case, run.summary
 
 Everything is read when first asked for and read again when its file changed, so a run still in
@@ -27,10 +29,11 @@ from pathlib import Path
 
 import numpy as np
 
-from . import run_folder
+from . import bond_output, run_folder
 from . import units as units_table
 from .frame_reader import (
     BodyFrame,
+    BondFrame,
     ContactFrame,
     FrameSeries,
     ParticleFrame,
@@ -77,6 +80,7 @@ class Run:
     def __init__(self, folder):
         self.folder = Path(folder)
         self._series = _FileCache(self.folder / SERIES, self._read_series)
+        self._breaks = _FileCache(self.folder / bond_output.FILE_NAME, bond_output.read_breaks)
         self._meta = _FileCache(self.folder / SERIES_META,
                                 lambda p: json.loads(p.read_text(encoding="utf-8")))
         self._summary = _FileCache(self.folder / run_folder.SUMMARY,
@@ -254,6 +258,22 @@ class Run:
         """Contact network frames (contacts.pvd), each a
         :class:`~granum.io.frame_reader.ContactFrame`."""
         return self._series_of("contacts", ContactFrame)
+
+    @property
+    def bonds(self) -> FrameSeries:
+        """Bond frames (bonds.pvd, written by the ``bonds_vtk`` output), each a
+        :class:`~granum.io.frame_reader.BondFrame`."""
+        return self._series_of("bonds", BondFrame)
+
+    @property
+    def bond_breaks(self):
+        """Every bond breakage so far (bond_breaks.csv, :mod:`granum.io.bond_output`) as a
+        pandas DataFrame: ``time`` (s), ``x``, ``y``, ``z`` (m, where the bond broke),
+        ``mode`` (``tensile`` or ``shear``), ``first``, ``second`` (particle ids)."""
+        if not (self.folder / bond_output.FILE_NAME).is_file():
+            raise _missing(self.folder, bond_output.FILE_NAME, "the case has no bonds, or the "
+                           "run has not started")
+        return self._breaks.get().copy()
 
     def __repr__(self):
         return f"Run({str(self.folder)!r})"

@@ -21,6 +21,8 @@ NAMES = {
                               "origin)"),
     "contact_count": ("", "particle-particle contacts"),
     "mass_in_domain": ("kg", "mass of the particles whose centre lies in the domain"),
+    "broken_bonds": ("", "bonds broken so far (each listed in bond_breaks.csv)"),
+    "bond_energy": ("J", "strain energy stored in the intact bonds"),
     # summary.json
     "threads": ("", "Numba threads"),
     "wall_seconds": ("s", "wall-clock time of the run"),
@@ -47,6 +49,11 @@ NAMES = {
     "discharge_fit_start": ("s", "first time of the samples the line was fitted to"),
     "discharge_fit_end": ("s", "last time of the samples the line was fitted to"),
     "discharge_fit_samples": ("", "samples the line was fitted to"),
+    # summary.json "bonds" (granum.io.bond_output)
+    "total": ("", "bonds in the simulation, intact or broken"),
+    "intact": ("", "bonds that still hold"),
+    "tensile": ("", "bonds broken in tension"),
+    "shear": ("", "bonds broken in shear"),
 }
 
 #: name endings: (unit, description template; {} is the rest of the name)
