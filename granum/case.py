@@ -28,6 +28,8 @@ top-level scalars         ``granum.Simulation(domain=, gravity=, dt=, integrator
 ``shapes[]``, clumps      clump templates by name, and ``type: clumps`` fills
                           (:mod:`granum.case_shapes`)
 ``outlets[]``             ``sim.add_outlet(granum.Outlet(region, delete, interval, start))``
+``fixed[]``, ``bonds[]``,  ``sim.fix_particles(...)``, ``sim.add_bonds(law, ...)``,
+``bond_damping``          ``sim.bonds.mass_damping`` (:mod:`granum.case_bonds`)
 ``run``                   ``sim.run(steps=)`` / ``sim.run(until=)`` (via :class:`granum.Runner`)
 ``outputs[]``             ``sim.add_output(granum.io.<Writer>(every=, ...))``, ``type`` names
                           the writer
@@ -771,6 +773,7 @@ class _Schema:
                 "velocity (m/s), one for all or one per sphere", None)),
             angular_velocity=(Vector3 | list[Vector3] | None, _field(
                 "angular velocity (rad/s), one for all or one per sphere", None)))
+        from . import case_bonds
         from .case_shapes import ClumpFillSpec, ExplicitClumpsSpec, ShapeSpec
 
         self.clumps = ClumpFillSpec
@@ -838,6 +841,7 @@ class _Schema:
                                             "to by name by clump fills and factories", [])),
             particles=(list[self.particles], _field("particles: fills and explicit spheres, "
                                                     "applied in order", [])),
+            **case_bonds.root_fields(),
             factories=(list[self.factory], _field("particles inserted during the run "
                                                   "(sim.add_factory)", [])),
             outlets=(list[OutletSpec], _field("regions deleting the particles that reach them "
@@ -1548,6 +1552,9 @@ def _cross_check(spec, issues: list[Issue], folder: Path) -> None:
             radii = entry.radius if isinstance(entry.radius, list) else [entry.radius]
             note_radius(entry.material, float(min(radii)))
 
+    from . import case_bonds
+
+    case_bonds.cross_check(spec, issues, material_ref)
     for index, entry in enumerate(spec.factories):
         path = f"factories[{index}]"
         material_ref(f"{path}.material", entry.material)
@@ -1932,6 +1939,10 @@ def build_simulation(source, threads: int | None = None):
             at(f"particles[{index}]", lambda p=p, m=material: simulation.add_particles(
                 p.position, p.radius, m, velocity=p.velocity,
                 angular_velocity=p.angular_velocity))
+    from . import case_bonds
+
+    # after every particle source: the particles held, then the bonds (granum.case_bonds)
+    case_bonds.build(simulation, spec, materials, origin)
     for index, f in enumerate(spec.factories):
         # radius or shape, whichever is given (the other left out, as in Python)
         given = {k: v for k, v in f.model_dump().items()
@@ -2221,8 +2232,12 @@ def _shape_names(simulation):
 
 
 def _sources_to_case(simulation) -> list[dict]:
+    from .case_bonds import METHODS
+
     out = []
     for method, a in getattr(simulation, "particle_sources", []):
+        if method in METHODS:  # fixed and bonds entries (granum.case_bonds.bonds_to_case)
+            continue
         material = _material_name(simulation, a["material"])
         if method in ("fill_random", "fill_lattice"):
             entry = {"type": "random" if method == "fill_random" else "lattice",
@@ -2337,6 +2352,9 @@ def simulation_to_case(simulation) -> dict:
     particles = _sources_to_case(simulation)
     if particles:
         case["particles"] = particles
+    from .case_bonds import bonds_to_case
+
+    case.update(bonds_to_case(simulation, lambda m: _material_name(simulation, m)))
     for key, cls in (("factories", Factory), ("outlets", Outlet)):
         machines = _machines_to_case(simulation, key, cls)
         if machines:
@@ -2667,6 +2685,25 @@ def reference_markdown() -> str:
         out += [f"#### `type: {_tag_of(model, 'type')}` — "
                 f"`granum.{cls.__name__}`", "", _doc(model), "",
                 *_table(model, skip=("type",)), ""]
+    from . import case_bonds
+
+    out += ["## `fixed[]` — `sim.fix_particles(ids, velocity, angular_velocity)`", "",
+            _doc(case_bonds.FixedSpec) + " Applied after every `particles` entry, before "
+            "the bonds (`granum.case_bonds`).", "", *_table(case_bonds.FixedSpec), "",
+            "## `bonds[]` — `sim.add_bonds(law, pairs, particles, materials, tolerance, "
+            "damping_ratio, seed)`", "",
+            _doc(case_bonds.BondSpec) + " Made after the `particles` and `fixed` entries, in "
+            "order; give at most one of `pairs`, `particles` and `region`. Bonds, their state "
+            "and breakages are kept in checkpoints; the `bonds_vtk` output writes them as "
+            "lines, series.csv gets `broken_bonds` and `bond_energy`, and every breakage goes "
+            "to `bond_breaks.csv` (docs/bonds.md).", "", *_table(case_bonds.BondSpec), "",
+            "### `law` — a bond law (`granum.models.bond`)", ""]
+    for model in case_bonds.LAW_MODELS:
+        out += [f"#### `type: {_tag_of(model, 'type')}` — "
+                f"`granum.{model.__granum_class__.__name__}`", "", _doc(model), "",
+                *_table(model, skip=("type",)), ""]
+    out += ["## `bond_damping` — `sim.bonds.mass_damping`", "",
+            _doc(case_bonds.BondDampingSpec), "", *_table(case_bonds.BondDampingSpec), ""]
     out += ["## `factories[]` — `sim.add_factory(granum.Factory(...))`", "",
             _doc(s.factory) + " Its counts (`factory.inserted`, `inserted_mass`) and random "
             "state are kept in checkpoints, so a resumed run inserts the same particles.", "",

@@ -352,6 +352,7 @@ class Simulation:
         self._prepared = False
         return ids
 
+    @records  # written back as a case's fixed entry (granum.case_bonds)
     def fix_particles(self, ids, velocity=None, angular_velocity=None) -> None:
         """Hold the particles with ``ids`` to a prescribed motion: their inverse mass and
         inertia become 0, so no load changes their velocity, which is set to ``velocity`` and
@@ -506,6 +507,7 @@ class Simulation:
         self._prepared = False
         return ids
 
+    @records  # written back as a case's bonds entry (granum.case_bonds)
     def add_bonds(self, law, pairs=None, particles=None, materials=None,
                   tolerance: float = 0.05, damping_ratio: float = 0.0,
                   seed: int | None = None) -> np.ndarray:
