@@ -2695,8 +2695,9 @@ def reference_markdown() -> str:
             _doc(case_bonds.BondSpec) + " Made after the `particles` and `fixed` entries, in "
             "order; give at most one of `pairs`, `particles` and `region`. Bonds, their state "
             "and breakages are kept in checkpoints; the `bonds_vtk` output writes them as "
-            "lines, series.csv gets `broken_bonds` and `bond_energy`, and every breakage goes "
-            "to `bond_breaks.csv` (docs/bonds.md).", "", *_table(case_bonds.BondSpec), "",
+            "lines, series.csv gets `broken_bonds` and `bond_energy`, summary.json `bonds`, "
+            "and every breakage goes to `bond_breaks.csv` (`granum.io.bond_output`; read "
+            "back with `granum.open_run(folder).bond_breaks`).", "", *_table(case_bonds.BondSpec), "",
             "### `law` — a bond law (`granum.models.bond`)", ""]
     for model in case_bonds.LAW_MODELS:
         out += [f"#### `type: {_tag_of(model, 'type')}` — "
