@@ -2697,7 +2697,8 @@ def reference_markdown() -> str:
             "and breakages are kept in checkpoints; the `bonds_vtk` output writes them as "
             "lines, series.csv gets `broken_bonds` and `bond_energy`, summary.json `bonds`, "
             "and every breakage goes to `bond_breaks.csv` (`granum.io.bond_output`; read "
-            "back with `granum.open_run(folder).bond_breaks`).", "", *_table(case_bonds.BondSpec), "",
+            "back with `granum.open_run(folder).bond_breaks`).", "",
+            *_table(case_bonds.BondSpec), "",
             "### `law` — a bond law (`granum.models.bond`)", ""]
     for model in case_bonds.LAW_MODELS:
         out += [f"#### `type: {_tag_of(model, 'type')}` — "

@@ -23,8 +23,9 @@ before it, as in Python).
 
 :func:`bonds_to_case` writes these keys back from the calls a simulation recorded
 (``Simulation.particle_sources``): an entry a case made as it was given, a call from Python with
-the ids it was given. A script whose order a case cannot repeat (particles added after bonds; a
-particle held after bonds with viscous damping were made to it) is refused with the reason.
+the ids it was given, moved after every particle source. A script whose order a case cannot
+repeat that way (a fill after bonds, a particle added after bonds searched among all particles,
+a particle held after bonds with viscous damping were made) is refused with the reason.
 """
 
 from __future__ import annotations
@@ -315,6 +316,33 @@ def _vectors(value):
     return value.reshape(3) if value.size == 3 else value.reshape(-1, 3)
 
 
+#: particle sources that draw a seed from the simulation's counter, as add_bonds does
+_SEEDED = ("fill_random", "fill_lattice", "fill_clumps")
+
+
+def _check_order(sources) -> None:
+    """Refuse particles added after bonds where a case, which adds every particle first, would
+    make other bonds: a fill after ``add_bonds`` (both draw their seeds from one counter, in
+    call order), or any particle after bonds searched among all particles (the search would
+    see it)."""
+    from .case import CaseError, Issue
+
+    bonded = searched_all = False
+    for method, a in sources:
+        if method == "add_bonds":
+            bonded = True
+            searched_all |= a["pairs"] is None and a["particles"] is None
+        elif method not in METHODS and bonded:
+            if method in _SEEDED or searched_all:
+                why = ("its seed and the bonds' come from one counter in call order"
+                       if method in _SEEDED else "the bonds were searched among all particles")
+                raise CaseError([Issue("particles", f"{method} after add_bonds has no "
+                                                    f"case-file form: a case adds every "
+                                                    f"particle before it bonds any, and {why}; "
+                                                    "add the particles first, or give "
+                                                    "add_bonds its particles or pairs")])
+
+
 def bonds_to_case(simulation, material_name) -> dict:
     """The ``fixed``, ``bonds`` and ``bond_damping`` keys of ``simulation`` (those it needs):
     from its recorded calls (module docstring). Raises :class:`granum.case.CaseError` for an
@@ -324,13 +352,7 @@ def bonds_to_case(simulation, material_name) -> dict:
     sources = getattr(simulation, "particle_sources", [])
     entries = getattr(simulation, "case_entries", {})
     out: dict = {"fixed": [], "bonds": []}
-    first = next((k for k, (method, _) in enumerate(sources) if method in METHODS), None)
-    if first is not None:
-        later = [method for method, _ in sources[first:] if method not in METHODS]
-        if later:
-            raise CaseError([Issue("particles", f"{later[0]} after {sources[first][0]} has no "
-                                                "case-file form: a case adds every particle "
-                                                "before it holds or bonds any")])
+    _check_order(sources)
     damped = False
     for index, (method, a) in enumerate(sources):
         if method not in METHODS:

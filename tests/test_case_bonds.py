@@ -163,5 +163,30 @@ def test_python_orders_a_case_cannot_repeat_are_refused():
     with pytest.raises(CaseError, match="fix_particles after add_bonds with a damping_ratio"):
         simulation_to_case(sim)
     sim.add_particles([[0.006, 0.006, 0.01]], 1e-3, clay)
-    with pytest.raises(CaseError, match="add_particles after add_bonds has no case-file form"):
+    with pytest.raises(CaseError, match="add_particles after add_bonds has no case-file form: "
+                                        ".*searched among all particles"):
+        simulation_to_case(sim)
+
+
+def test_particles_added_after_bonds_of_given_particles_move_before_them():
+    """Bonds of named particles, then a loose particle: the case adds it first and makes the
+    same bonds; a fill after bonds is refused (the seeds follow the call order)."""
+    def start():
+        sim = gr.Simulation(domain=gr.Box((0, 0, 0), (0.012, 0.012, 0.02)), seed=3, threads=1)
+        clay = sim.add_material(gr.Material("clay", 2000, 5e7, 0.3))
+        sim.fill_lattice((0.002, 0.002, 0.0), (0.010, 0.010, 0.0041), 0.002, 1e-3, clay)
+        law = gr.ParallelBond(2e11, 8e10, 1e6, 1e6, strength_distribution="weibull",
+                              strength_spread=3.0)
+        sim.add_bonds(law, particles=np.arange(20), seed=4)
+        sim.fix_particles([0, 1])
+        return sim, clay
+
+    sim, clay = start()
+    sim.add_particles([[0.006, 0.006, 0.01]], 1e-3, clay)
+    case = simulation_to_case(sim)
+    assert [e["type"] for e in case["particles"]] == ["lattice", "explicit"]
+    _assert_same_bonds(gr.Simulation.from_case(case), sim)
+    sim, clay = start()
+    sim.fill_random((0.002, 0.002, 0.008), (0.010, 0.010, 0.016), 3, 1e-3, clay, seed=1)
+    with pytest.raises(CaseError, match="fill_random after add_bonds .* one counter"):
         simulation_to_case(sim)
