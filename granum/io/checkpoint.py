@@ -7,7 +7,11 @@ Contents (``checkpoint.h5``):
 - ``/engine/*``: the engine attributes listed in ``Simulation._RESTART_STATE``, verbatim: the
   half neighbour list with the contact history of every pair (``_nlist``: row_start, neighbors,
   history), the particle–wall candidate list with its history, the positions at the last
-  rebuild (the skin criterion), the last wall loads, the thread chunks and contact counts;
+  rebuild (the skin criterion), the last wall loads, the thread chunks and contact counts, and
+  the slot owners' fields (granum.slots): clumps (``bodies.*``) and bonds (``bonds.*``: every
+  per-bond array of granum.bonding.BondSet — pairs, stiffnesses, strengths, stored loads,
+  stresses, broken flags, laws — its mass damping and its breakage records
+  ``bonds.records.time``, ``.point``, ``.mode``, ``.ids``);
 - ``/machines/*``: what factories, outlets and walls carry from step to step outside the engine
   arrays (:func:`machine_state`): each factory's counts (particles and mass inserted, the ids of
   each batch), the particles it still owes and its random generator's state; each outlet's

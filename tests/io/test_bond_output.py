@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 import granum as gr
-from granum.io import bond_output, checkpoint
+from granum.io import bond_output, checkpoint, run_folder
 from granum.io.csv_series import series_figures
 from granum.io.vtk_bonds import BondVTK
 
@@ -178,3 +178,10 @@ def test_bond_breaks_file_lists_every_breakage(runs):
     assert breaks["mode"].tolist() == [{1: "tensile", 2: "shear"}[m] for m in records["mode"]]
     assert np.array_equal(breaks[["first", "second"]].to_numpy(), records["ids"])
     assert breaks["time"].is_monotonic_increasing
+
+
+def test_bond_breaks_file_belongs_to_the_run_folder(tmp_path):
+    """A folder holding only an earlier run's bond_breaks.csv is an earlier run's (a new run
+    refuses it without --overwrite, which deletes it)."""
+    (tmp_path / bond_output.FILE_NAME).write_text("time,x,y,z,mode,first,second\n")
+    assert run_folder.earlier_run_files(tmp_path) == [tmp_path / bond_output.FILE_NAME]
