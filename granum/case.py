@@ -779,7 +779,8 @@ class _Schema:
         self.clumps = ClumpFillSpec
         self.explicit_clumps = ExplicitClumpsSpec
         self.particles = Annotated[self.random | self.lattice | self.explicit | ClumpFillSpec
-                                   | ExplicitClumpsSpec, Field(discriminator="type")]
+                                   | ExplicitClumpsSpec | case_bonds.BondedBodySpec,
+                                   Field(discriminator="type")]
         self.interaction = create_model(
             "InteractionSpec", __config__=STRICT,
             __doc__="The interaction of one pair of materials (sim.set_interaction); values "
@@ -1473,12 +1474,23 @@ def _cross_check(spec, issues: list[Issue], folder: Path) -> None:
         if material in materials:
             smallest[material] = min(smallest.get(material, math.inf), radius)
 
-    from . import case_shapes
+    from . import case_bonds, case_shapes
 
     templates = case_shapes.shape_templates(spec, folder, issues, Issue)
     for index, entry in enumerate(spec.particles):
         path = f"particles[{index}]"
         material_ref(f"{path}.material", entry.material)
+        if entry.type == "bonded_body":
+            for k, name in enumerate(entry.group_materials or []):
+                material_ref(f"{path}.group_materials[{k}]", name)
+            body = case_bonds.body_of(path, entry, issues, Issue)
+            if body is not None and len(body):
+                for k, name in enumerate(entry.group_materials or [entry.material]):
+                    mine = (np.asarray(body.group) == k) if entry.group_materials else \
+                        np.ones(len(body), dtype=bool)
+                    if mine.any():
+                        note_radius(name, float(np.asarray(body.radius)[mine].min()))
+            continue
         if entry.type == "explicit_clumps":
             template = case_shapes.shape_reference(f"{path}.shape", entry.shape, templates,
                                                    issues, Issue, _suggest)
@@ -1700,6 +1712,14 @@ def _entry_count(entry, spec=None) -> tuple[int, str, Any]:
 
         members = 1 if spec is None else member_count(spec, entry.shape)
         return entry.count * members, "count", entry.count
+    if entry.type == "bonded_body":
+        from .bonding.bodies import build_body
+
+        try:
+            count = len(build_body(entry.body))
+        except Exception:  # reported by the validation, with its key
+            count = 0
+        return count, "body", f"{count} spheres"
     if entry.type == "explicit_clumps":
         from .case_shapes import member_count
 
@@ -1919,7 +1939,10 @@ def build_simulation(source, threads: int | None = None):
         remember_entry(templates[s.name], _absolute_mesh_files(data, folder)["shapes"][index])
     for index, p in enumerate(spec.particles):
         material = materials[p.material]
-        if p.type == "explicit_clumps":
+        if p.type == "bonded_body":
+            at(f"particles[{index}]", lambda p=p, m=material: simulation.add_bonded_body(
+                p.body, m, offset=p.offset, group_materials=p.group_materials))
+        elif p.type == "explicit_clumps":
             at(f"particles[{index}]", lambda p=p, m=material: simulation.add_clumps(
                 templates[p.shape], p.position, m, orientation=p.orientation,
                 velocity=p.velocity, angular_velocity=p.angular_velocity))
@@ -2275,6 +2298,17 @@ def _sources_to_case(simulation) -> list[dict]:
                 if a[key] is not None:
                     value = np.asarray(a[key], dtype=float)
                     entry[key] = value.reshape(-1, 3) if value.size != 3 else value.reshape(3)
+        elif method == "add_bonded_body":
+            if not isinstance(a["body"], dict):
+                raise CaseError([Issue("particles", "add_bonded_body with a BondedBody object "
+                                                    "has no case-file form: pass the mapping "
+                                                    "{type: builder, ...} that makes it")])
+            entry = {"type": "bonded_body", "body": dict(a["body"]), "material": material}
+            if a["group_materials"] is not None:
+                entry["group_materials"] = [_material_name(simulation, m)
+                                            for m in a["group_materials"]]
+            if any(float(v) != 0.0 for v in a["offset"]):
+                entry["offset"] = [float(v) for v in a["offset"]]
         elif method == "add_particles":
             position = np.asarray(a["position"], dtype=float).reshape(-1, 3)
             radius = np.asarray(a["radius"], dtype=float)
@@ -2673,8 +2707,12 @@ def reference_markdown() -> str:
     out += ["## `particles[]`", "", "Applied in order; each entry has a `type`.", ""]
     calls = {"random": "sim.fill_random(...)", "lattice": "sim.fill_lattice(...)",
              "explicit": "sim.add_particles(...)", "clumps": "sim.fill_clumps(...)",
-             "explicit_clumps": "sim.add_clumps(...)"}
-    for model in (s.random, s.lattice, s.explicit, s.clumps, s.explicit_clumps):
+             "explicit_clumps": "sim.add_clumps(...)",
+             "bonded_body": "sim.add_bonded_body(...)"}
+    from .case_bonds import BondedBodySpec
+
+    for model in (s.random, s.lattice, s.explicit, s.clumps, s.explicit_clumps,
+                  BondedBodySpec):
         tag = _tag_of(model, "type")
         out += [f"### `type: {tag}` — `{calls[tag]}`", "", _doc(model), "",
                 *_table(model, skip=("type",)), ""]

@@ -11,6 +11,8 @@ case key                  Python
                           (``granum.ParallelBond``, ``granum.BeamBond``); ``region`` selects
                           the ``particles`` by their centres, as ``fixed`` does
 ``bond_damping``          ``sim.bonds.mass_damping = mass_damping``
+``particles[]`` of type   ``sim.add_bonded_body(body, material, offset=, group_materials=)``,
+``bonded_body``           ``body`` a builder of granum.bonding and its arguments
 ========================  ==================================================================
 
 A case is built in the order materials, walls, shapes, particles, fixed, bonds: the particle
@@ -44,6 +46,8 @@ _Id = Annotated[int, Field(ge=0)]
 
 #: the methods whose records these keys write back
 METHODS = ("fix_particles", "add_bonds")
+#: the particle source these keys add (a ``particles`` entry of type bonded_body)
+BODY_METHOD = "add_bonded_body"
 
 # descriptions of the bond laws' parameters (granum.models.bond; the laws check the ranges)
 _LAW_FIELDS = {
@@ -150,6 +154,41 @@ class BondSpec(BaseModel):
                                                   "damping, in [0, 1)", ge=0.0, lt=1.0)
     seed: int | None = Field(None, description="seed of the strengths drawn (dimensionless); "
                                                "null: derived from the case seed", ge=0)
+
+
+class BondedBodySpec(BaseModel):
+    """The spheres of a bonded body made by a builder of granum.bonding — a stem (straw,
+    stalk), a sheet (leaf), a soil aggregate, a packing of a box or a closed mesh —
+    shifted by ``offset`` (sim.add_bonded_body); bond them with a ``bonds`` entry."""
+
+    model_config = _STRICT
+    type: Literal["bonded_body"]
+    body: dict = Field(description="the builder and its arguments: {type: stem | sheet | "
+                                   "aggregate | aggregate_from_mesh | simple_cubic | "
+                                   "hexagonal_close | gapped | random_dense | inside_mesh, "
+                                   "...} (granum.bonding; lengths in m)")
+    material: str = Field(description="name of the spheres' material (with group_materials: "
+                                      "unused, give the first)")
+    group_materials: list[str] | None = Field(
+        None, description="one material per group label of the body, in label order (a "
+                          "stem: [rind, pith]); null: every sphere of material")
+    offset: _Vector3 = Field((0.0, 0.0, 0.0), description="shift of the body's positions (m)")
+
+
+def body_of(path: str, entry, issues: list, Issue):
+    """The BondedBody of a ``bonded_body`` entry, or None with an issue naming its key."""
+    from .bonding.bodies import build_body
+
+    try:
+        return build_body(entry.body, f"{path}.body")
+    except GranumError as error:
+        key = getattr(error, "key", None) or getattr(error, "kind", f"{path}.body")
+        if not str(key).startswith(path):
+            key = f"{path}.body.{key}"
+        issues.append(Issue(str(key), str(error)))
+    except TypeError as error:  # a builder called with arguments it does not take
+        issues.append(Issue(f"{path}.body", str(error)))
+    return None
 
 
 class BondDampingSpec(BaseModel):

@@ -522,6 +522,38 @@ class Simulation:
 
         return add_bonds(self, law, pairs, particles, materials, tolerance, damping_ratio, seed)
 
+    @records
+    def add_bonded_body(self, body, material, offset=(0.0, 0.0, 0.0),
+                        group_materials=None) -> np.ndarray:
+        """Add the spheres of a bonded body (granum.bonding): a BondedBody, or a mapping
+        ``{"type": "stem", ...}`` naming a builder and its arguments
+        (granum.bonding.bodies.BUILDERS), its positions shifted by ``offset`` (m). Spheres are
+        of ``material``, or, with ``group_materials`` (one material per group label: a stem's
+        [rind, pith]), of the material of their group. Returns their ids in the body's order;
+        bond them with ``add_bonds`` (by ``materials``, or ``pairs=ids[body.pairs]``)."""
+        from .bonding.bodies import build_body
+
+        shape = build_body(body, "bonded_body.body")
+        offset = _numbers("bonded_body.offset", offset, "(3,)").reshape(-1)
+        if offset.shape != (3,):
+            raise ConfigurationError("bonded_body.offset", offset.tolist(), "three numbers (m)")
+        position = np.asarray(shape.position) + offset
+        radius = np.asarray(shape.radius)
+        if group_materials is None:
+            return self.add_particles(position, radius, material)
+        group = np.asarray(shape.group)
+        named = list(group_materials)
+        if group.size and group.max() >= len(named):
+            raise ConfigurationError("bonded_body.group_materials", named,
+                                     f"a material for each of the body's {group.max() + 1} "
+                                     "groups, in the order of their labels")
+        ids = np.empty(len(shape), dtype=np.int64)
+        for label, name in enumerate(named):
+            mine = group == label
+            if mine.any():
+                ids[mine] = self.add_particles(position[mine], radius[mine], name)
+        return ids
+
     def _insert_clumps(self, template, position, orientation, material, velocity=None):
         """Add clumps during a run (factories), keeping every contact history."""
         prepared = self._prepared

@@ -1,6 +1,8 @@
 """Bonds in case files: ``fixed``, ``bonds`` and ``bond_damping`` build what the Python calls
 build, are refused with the key path when wrong, and are written back by simulation_to_case."""
 
+import re
+
 import numpy as np
 import pytest
 
@@ -190,3 +192,45 @@ def test_particles_added_after_bonds_of_given_particles_move_before_them():
     sim.fill_random((0.002, 0.002, 0.008), (0.010, 0.010, 0.016), 3, 1e-3, clay, seed=1)
     with pytest.raises(CaseError, match="fill_random after add_bonds .* one counter"):
         simulation_to_case(sim)
+
+
+def _stem_case(**body):
+    stem = {"type": "stem", "length": 0.01, "outer_diameter": 0.004, "sphere_radius": 5e-4,
+            **body}
+    return {"domain": {"lower": [-0.01, -0.01, -0.01], "upper": [0.03, 0.01, 0.01]},
+            "gravity": [0, 0, 0],
+            "materials": [{"name": "rind", "density": 1000, "youngs_modulus": 1e9,
+                           "poisson_ratio": 0.3},
+                          {"name": "pith", "density": 1000, "youngs_modulus": 1e7,
+                           "poisson_ratio": 0.3}],
+            "particles": [{"type": "bonded_body", "body": stem, "material": "rind",
+                           "group_materials": ["rind", "pith"], "offset": [0.001, 0, 0]}],
+            "bonds": [{"law": {"type": "beam", "youngs_modulus": 1e9, "poisson_ratio": 0.3,
+                               "tensile_strength": 1e7, "shear_strength": 1e7},
+                       "materials": "rind", "tolerance": 0.1}]}
+
+
+def test_a_bonded_body_from_a_builder_is_a_particle_source_and_writes_back():
+    from granum.bonding import RIND, stem
+
+    sim = gr.Simulation.from_case(_stem_case())
+    body = stem(length=0.01, outer_diameter=0.004, sphere_radius=5e-4)
+    assert len(sim.particles) == len(body)  # every sphere of the stem, shifted by the offset
+    # each group's spheres in one call, rind (label 0) first: ids follow that order
+    expected = np.asarray(body.position) + [0.001, 0, 0]
+    by_group = np.argsort(np.asarray(body.group), kind="stable")
+    order = np.argsort(sim.particles.ids)
+    assert np.allclose(sim.particles.position[order], expected[by_group])
+    rind = sim.particles.material[order] == 0
+    assert np.array_equal(rind, np.asarray(body.group)[by_group] == RIND)
+    again = gr.Simulation.from_case(sim.to_case())
+    assert np.array_equal(again.particles.position, sim.particles.position)
+    assert np.array_equal(again.bonds.pair, sim.bonds.pair)
+
+
+@pytest.mark.parametrize("body, key", [({"length": -1.0}, "particles[0].body.length"),
+                                       ({"type": "stalk"}, "particles[0].body.type"),
+                                       ({"lenght": 0.01}, "particles[0].body.lenght")])
+def test_a_bonded_body_with_bad_arguments_is_refused_naming_the_key(body, key):
+    with pytest.raises(CaseError, match=re.escape(key)):
+        gr.Simulation.from_case(_stem_case(**body))
