@@ -7,8 +7,10 @@ physical and mechanical properties of wheat straw", J. Agric. Eng. Res. 62:133-1
 Young's modulus 4.76-6.58 GPa by transverse loading (here the middle, 5.67 GPa) and tensile
 strength 21.2-31.2 MPa (here 26 MPa, taken as the strength of the outer fibres in bending).
 
-The model. One sphere per section (radius 2 mm, the straw's outer radius; centres 4.04 mm apart,
-granum.bonding.stem's one-sphere chain) and a Timoshenko beam bond between neighbours
+The case file examples/straw_bending.yaml holds the model; this script checks its derived values,
+runs it, measures and plots. One sphere per section (radius 2 mm, the straw's outer radius;
+centres 4.04 mm apart: a gapped packing one sphere wide, granum.bonding.gapped, so that
+neighbours do not touch and only their bond acts) and a Timoshenko beam bond between neighbours
 (granum.BeamBond). A bond's section is a solid disc of radius 2 mm; its Young's modulus is set so
 that the bond's flexural rigidity is the straw tube's, E_b I_b = E I_tube, and its strength so
 that it breaks at the tube's breaking moment M = σ I_tube / (D/2): the chain bends like the
@@ -21,7 +23,8 @@ sphere; the bending stiffness from its slope, as an apparent Young's modulus
 E = k L³ / (48 I_tube) (Euler–Bernoulli, simply supported, central load) to compare with the
 published range; the break force against the beam-theory value F = 4 M / L.
 
-    python examples/straw_bending.py          # a few seconds after compiling
+    python examples/straw_bending.py          # about a minute on 2 cores
+    granum run examples/straw_bending.yaml    # the case alone: frames, series.csv
 """
 
 from __future__ import annotations
@@ -29,6 +32,7 @@ from __future__ import annotations
 import json
 import math
 import sys
+from pathlib import Path
 
 import numpy as np
 
@@ -42,12 +46,9 @@ except ImportError:  # run as a script
 OUTER, WALL = 4e-3, 0.4e-3  # straw outer diameter and wall thickness (m)
 YOUNGS, STRENGTH = 5.67e9, 26e6  # O'Dogherty et al. 1995, middle of the measured ranges
 WALL_DENSITY = 800.0  # kg/m³ of the straw wall
-SECTIONS = 25  # spheres in the chain
-SPACING_FACTOR = 2.02  # centre spacing / sphere radius (stem: 2; a small gap, no contact)
-SUPPORT_SECTIONS = 10  # supports under sections 12 ± 10: span = 20 spacings
-ROLLER = 5e-3  # roller radius (m)
-SPEED = 0.02  # loading roller (m/s)
-MASS_DAMPING = 2e4  # 1/s
+SECTIONS = 25  # spheres in the chain (the case file)
+SPACING_FACTOR = 2.02  # centre spacing / sphere radius: a small gap, no contact law
+SPEED = 0.02  # loading roller (m/s), as in the case file
 
 
 def tube_inertia() -> float:
@@ -55,48 +56,48 @@ def tube_inertia() -> float:
     return math.pi * (OUTER**4 - inner**4) / 64.0
 
 
-def build(threads=None):
+CASE = Path(__file__).with_name("straw_bending.yaml")
+
+
+def derived_parameters() -> dict:
+    """What the case file's bond and sphere values follow from (module docstring), to check
+    them against: the bond modulus and strength that give the chain the tube's flexural
+    rigidity and breaking moment, the sphere density that gives it the tube's mass per
+    length."""
     radius = OUTER / 2
-    spacing = SPACING_FACTOR * radius
-    straw = gr.bonding.stem(length=SECTIONS * 2 * radius, outer_diameter=OUTER,
-                            sphere_radius=radius)
-    # spread the chain to a small gap: bonded, but no contact law between neighbours
-    position = np.asarray(straw.position) * (SPACING_FACTOR / 2.0)
-    position -= position[SECTIONS // 2]
     inner = OUTER - 2 * WALL
     tube_area = math.pi * (OUTER**2 - inner**2) / 4
-    sphere_density = WALL_DENSITY * tube_area * spacing / (4 / 3 * math.pi * radius**3)
-    span = 2 * SUPPORT_SECTIONS * spacing
-    half = (SECTIONS // 2 + 2) * spacing
-    sim = gr.Simulation(domain=gr.Box((-half, -0.01, -0.02), (half, 0.01, 0.02)),
-                        gravity=(0.0, 0.0, -9.81), threads=threads)
-    wall_material = gr.Material("straw", sphere_density, YOUNGS, 0.3)
-    steel = gr.Material("steel", 7850.0, 2e11, 0.3)
-    sim.add_material(wall_material)
-    sim.add_material(steel)
-    sim.set_default_interaction(restitution=0.3, friction=0.3)
-    ids = sim.add_particles(position, np.asarray(straw.radius), wall_material)
-    bond_radius = radius
-    bond_inertia = math.pi * bond_radius**4 / 4
-    law = gr.BeamBond(youngs_modulus=YOUNGS * tube_inertia() / bond_inertia, poisson_ratio=0.3,
-                      # σ_b = M R̄ / I_b with M = σ I_tube / (D/2): the tube's breaking moment
-                      tensile_strength=STRENGTH * tube_inertia() / bond_inertia
-                      * bond_radius / (OUTER / 2),
-                      shear_strength=1e9)  # shear does not break it here
-    sim.add_bonds(law, pairs=ids[np.asarray(straw.pairs)], tolerance=0.05)
-    sim.bonds.mass_damping = MASS_DAMPING
-    below = -radius - ROLLER
-    for side, x in (("left", -span / 2), ("right", span / 2)):
-        sim.add_wall(gr.CylinderWall((x, -0.01, below), (0, 1, 0), ROLLER, 0.02, steel,
-                                     inner=False, label=f"support_{side}"))
-    gap = 0.05e-3
-    nose = sim.add_wall(gr.CylinderWall((0.0, -0.01, radius + ROLLER + gap), (0, 1, 0), ROLLER,
-                                        0.02, steel, inner=False, label="loading_roller"))
+    bond_inertia = math.pi * radius**4 / 4
+    ratio = tube_inertia() / bond_inertia
+    return {"bond_youngs_modulus": YOUNGS * ratio,
+            "bond_tensile_strength": STRENGTH * ratio,  # R̄ = D/2: (R̄ / (D/2)) = 1
+            "sphere_density": WALL_DENSITY * tube_area * SPACING_FACTOR * radius
+            / (4 / 3 * math.pi * radius**3)}
+
+
+def build(threads=None):
+    """The case (examples/straw_bending.yaml), checked against the derivation."""
+    sim = gr.Simulation.from_case(CASE)
+    if threads is not None:
+        sim.threads = threads
+    law = sim.bonds.laws[0]
+    derived = derived_parameters()
+    for name, value in (("bond_youngs_modulus", law.youngs_modulus),
+                        ("bond_tensile_strength", law.tensile_strength),
+                        ("sphere_density", sim.materials[0].density)):
+        if abs(value / derived[name] - 1.0) > 1e-4:  # the case file rounds to 5 digits
+            raise ValueError(f"{CASE.name}: {name} = {value} but the straw gives "
+                             f"{derived[name]:.5g}")
+    nose = next(w for w in sim.walls if w.label == "loading_roller")
+    supports = [w for w in sim.walls if w.label.startswith("support")]
+    span = abs(float(supports[1].base[0] - supports[0].base[0]))
     sim.record_walls(interval=2e-5)
-    return sim, nose, ids, span
+    return sim, nose, np.sort(sim.particles.ids), span
 
 
 def run(sim, nose, ids, args, settle=2e-3, travel=2.5e-3):
+    """Settle on the supports, then press (the roller's motion starts at ``settle``, in the
+    case file)."""
     middle = int(ids[SECTIONS // 2])
     record = {"time": [], "deflection": []}
     state = sim.particles
@@ -108,8 +109,7 @@ def run(sim, nose, ids, args, settle=2e-3, travel=2.5e-3):
     _common.advance(sim, settle, args)  # the straw settles on its supports under gravity
     rest = float(state.position[state.index_of(middle), 2])
     sim.add_callback(watch, every=max(int(2e-5 / sim.dt), 1))
-    start = sim.time
-    nose.motion = gr.Translation((0.0, 0.0, -SPEED), start=start)
+    start = nose.motion.start
     _common.advance(sim, travel / SPEED, args)
     deflection = np.asarray(record["deflection"]) + rest
     h = nose.history
