@@ -80,7 +80,7 @@ def build(threads=None, seed=3):
     return sim, pulled, float(x.max() - x.min() - 2 * GRIP)
 
 
-def run(sim, pulled, gauge, args, strain_to=0.02):
+def run(sim, pulled, gauge, args, strain_to=0.02, folder=None):
     state = sim.particles
     record = {"strain": [], "stress": []}
     area = math.pi * DIAMETER**2 / 4
@@ -92,7 +92,7 @@ def run(sim, pulled, gauge, args, strain_to=0.02):
         record["stress"].append(-float(state.force[slots, 0].sum()) / area)
 
     sim.add_callback(watch, every=max(int(2e-6 / sim.dt), 1))
-    _common.advance(sim, strain_to * gauge / SPEED, args)
+    _common.advance(sim, strain_to * gauge / SPEED, args, folder)
     return np.asarray(record["strain"]), np.asarray(record["stress"])
 
 
@@ -137,7 +137,11 @@ def main(argv=None):
     args = _common.arguments(__doc__.splitlines()[0], argv)
     out = _common.output_folder(args, "stalk_tensile")
     sim, pulled, gauge = build(args.threads)
-    strain, stress = run(sim, pulled, gauge, args)
+    duration = 0.02 * gauge / SPEED
+    sim.add_output(gr.io.ParticleVTK(every=duration / 10))  # no walls: the grips hold it
+    sim.add_output(gr.io.BondVTK(every=duration / 10))
+    sim.add_output(gr.io.SeriesCSV(every=duration / 200))
+    strain, stress = run(sim, pulled, gauge, args, folder=out / "run")
     summary = {"particles": len(sim.particles), "bonds": len(sim.bonds), "dt": sim.dt,
                "gauge_length_mm": gauge * 1e3}
     if args.steps is None:

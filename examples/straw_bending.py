@@ -95,7 +95,7 @@ def build(threads=None):
     return sim, nose, np.sort(sim.particles.ids), span
 
 
-def run(sim, nose, ids, args, settle=2e-3, travel=2.5e-3):
+def run(sim, nose, ids, args, settle=2e-3, travel=2.5e-3, folder=None):
     """Settle on the supports, then press (the roller's motion starts at ``settle``, in the
     case file)."""
     middle = int(ids[SECTIONS // 2])
@@ -106,11 +106,11 @@ def run(sim, nose, ids, args, settle=2e-3, travel=2.5e-3):
         record["time"].append(simulation.time)
         record["deflection"].append(-state.position[state.index_of(middle), 2])
 
-    _common.advance(sim, settle, args)  # the straw settles on its supports under gravity
+    _common.advance(sim, settle, args, folder)  # the straw settles on its supports
     rest = float(state.position[state.index_of(middle), 2])
     sim.add_callback(watch, every=max(int(2e-5 / sim.dt), 1))
     start = nose.motion.start
-    _common.advance(sim, travel / SPEED, args)
+    _common.advance(sim, travel / SPEED, args, folder)
     deflection = np.asarray(record["deflection"]) + rest
     h = nose.history
     force = np.interp(record["time"], h.time, h.force[:, 2]) if len(h.time) else np.zeros(0)
@@ -161,7 +161,7 @@ def main(argv=None):
     args = _common.arguments(__doc__.splitlines()[0], argv)
     out = _common.output_folder(args, "straw_bending")
     sim, nose, ids, span = build(args.threads)
-    start, time, deflection, force = run(sim, nose, ids, args)
+    start, time, deflection, force = run(sim, nose, ids, args, folder=out / "run")
     breaks = {"total": sim.bonds.broken_count,
               "first_break_s": (float(sim.bonds.records["time"][0] - start)
                                 if len(sim.bonds.records["time"]) else None)}

@@ -6,8 +6,8 @@
 # outer diameter D = 4 mm, wall 0.4 mm, E = 5.67 GPa, tensile strength 26 MPa, wall density
 # 800 kg/m³. The chain's bonds are solid discs of radius 2 mm; their modulus and strength are
 # set so the chain bends and breaks like the tube (examples/straw_bending.py derives them):
-#   E_bond = E I_tube / I_bond = 5.67 GPa × 7.4213e-12 / 1.2566e-11 = 3.3486 GPa
-#   σ_bond = σ (I_tube / I_bond) (R̄ / (D/2))                          = 15.355 MPa
+#   E_bond = E I_tube / I_bond = 5.67 GPa × 7.4192e-12 / 1.2566e-11 = 3.3476 GPa
+#   σ_bond = σ (I_tube / I_bond) (R̄ / (D/2))                          = 15.350 MPa
 #   sphere density = 800 kg/m³ × tube area 4.5239e-6 m² × spacing 4.04 mm / sphere volume
 #                  = 436.3 kg/m³ (the straw's mass per length)
 domain: {lower: [-0.06, -0.012, -0.03], upper: [0.06, 0.012, 0.03]}
@@ -32,8 +32,8 @@ particles:
            radius: 0.002, spacing: 0.00404}
     material: straw
 bonds:
-  - law: {type: beam, youngs_modulus: 3.3486e9, poisson_ratio: 0.3,
-          tensile_strength: 15.355e6, shear_strength: 1.0e9}
+  - law: {type: beam, youngs_modulus: 3.3476e9, poisson_ratio: 0.3,
+          tensile_strength: 15.350e6, shear_strength: 1.0e9}
     materials: straw
     tolerance: 0.05
 bond_damping: {mass_damping: 2.0e4}  # 1/s: ~3 % of critical in the first bending mode

@@ -9,13 +9,16 @@ import pytest
 
 from tests.mesh_kernel import needs_mesh_kernel
 
+# held by their own spheres (fix_particles), not by walls
+WITHOUT_WALLS = {"stalk_tensile"}
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
 sys.path.insert(0, str(EXAMPLES))
 
 
 @needs_mesh_kernel
 @pytest.mark.parametrize("name", ["angle_of_repose", "hopper_discharge", "rotating_drum",
-                                  "tillage_tool", "beverloo"])
+                                  "tillage_tool", "beverloo", "straw_bending",
+                                  "stalk_tensile"])
 def test_example_runs_a_few_steps(name, tmp_path):
     module = importlib.import_module(name)
     module.main(["--steps", "3", "--no-plot", "--out", str(tmp_path)])
@@ -28,4 +31,6 @@ def test_example_runs_a_few_steps(name, tmp_path):
         for run in runs:
             for written in ("particles.pvd", "walls.pvd", "series.csv", "series.meta.json",
                             "summary.json", "checkpoint.h5"):
+                if written == "walls.pvd" and name in WITHOUT_WALLS:
+                    continue
                 assert (run / written).exists(), (run, written)
