@@ -209,10 +209,12 @@ def test_tension_breaks_at_strength_then_contact_acts(kind):
     the time of the step it broke in and the bond centre (midway: equal spheres); afterwards B,
     pushed back onto A, rests on the Hertz overlap of the contact law alone.
 
-    Tolerance of the break load: it is crossed within the step's increment RAMP F_b, plus the
-    quasi-static lag of a critically damped response to a ramp, 2 Ḟ/ω = 2 RAMP F_b/(ω dt)
-    (~8 increments here); the load cannot break the bond before its stored force reaches
-    σ_c A, which lags the applied one, so the applied load at the break is never below it."""
+    Tolerance of the break load: it is crossed within the step's increment RAMP F_b, plus one
+    for the bond pass testing the stress before the step's motion, plus the quasi-static lag
+    of a critically damped response to a ramp, 2 Ḟ/ω = 2 RAMP F_b/(ω dt) (7.8 increments
+    here): (2 + 2/(ω dt)) RAMP F_b, 1e-5 F_b (measured: 8 increments, 8e-6 F_b, both laws).
+    The load cannot break the bond before its stored force reaches σ_c A, which lags the
+    applied one, so the applied load at the break is never below it."""
     law = LAWS[kind](tensile=SIGMA_C, shear=1e3 * SIGMA_C)
     k = closed_form(kind)
     sim, ids = chain(2, law)
@@ -220,7 +222,7 @@ def test_tension_breaks_at_strength_then_contact_acts(kind):
     target = SIGMA_C * AREA
     dt = sim.dt  # the step in use; after the break sim.dt reports another (test_dt_after_break)
     applied, _ = ramp_to_break(sim, ids[1], (1.0, 0.0, 0.0), False, target, omega)
-    allowance = RAMP * target * (1.0 + 2.0 / (omega * dt))
+    allowance = RAMP * target * (2.0 + 2.0 / (omega * dt))
     assert target <= applied <= target + allowance
     records = sim.bonds.records
     assert records["mode"].tolist() == [1]  # tensile
@@ -253,15 +255,15 @@ def test_tension_breaks_at_strength_then_contact_acts(kind):
 def test_bending_breaks_at_strength():
     """A pure bending ramp (a torque on B about y, no force) breaks the beam bond at
     M = σ_c I/R̄, tensile (mode 1: the rim stress |M| R̄/I is a tensile stress). Tolerance as
-    the tension ramp's: one increment plus the critically damped lag 2 Ṁ/ω_min of the slower
-    coupled shear–bending mode."""
+    the tension ramp's: two increments plus the critically damped lag 2 Ṁ/(ω_min dt) of the
+    slower coupled shear–bending mode, 24.6 increments in all (measured: 15, 1.5e-5 M_b)."""
     law = beam_law(tensile=SIGMA_C, shear=1e3 * SIGMA_C)
     sim, ids = chain(2, law)
     omega = two_sphere_frequencies(closed_form("beam"))[2:].min()
     target = SIGMA_C * INERTIA / R
     dt = sim.dt
     applied, _ = ramp_to_break(sim, ids[1], (0.0, 1.0, 0.0), True, target, omega)
-    allowance = RAMP * target * (1.0 + 2.0 / (omega * dt))
+    allowance = RAMP * target * (2.0 + 2.0 / (omega * dt))
     assert target <= applied <= target + allowance
     assert sim.bonds.records["mode"].tolist() == [1]
     assert sim.bonds.records["time"][0] == pytest.approx(sim.time, rel=1e-12)
@@ -313,36 +315,42 @@ def cantilever(count: int, kind: str, strain=1e-4) -> tuple[float, float, float]
         discrete = compliance - (count - 1) * SPACING**3 / (12.0 * ei)
     load = strain * length / compliance
     mass = DENSITY * 4.0 / 3.0 * math.pi * R**3
-    omega = 1.875**2 * math.sqrt(ei / (mass / SPACING * length**4))  # Euler–Bernoulli's first
+    # the first mode's ω from the tip stiffness and Rayleigh's effective mass 33/140 μ L
+    # (within 2 % of Euler–Bernoulli's 1.875² √(EI/(μ L⁴)), and it sees the shear compliance
+    # of short chains); γ = 2 ω critically damps it
+    omega = math.sqrt(1.0 / (discrete * 33.0 / 140.0 * mass / SPACING * length))
     sim.bonds.mass_damping = 2.0 * omega
     f = np.zeros((count, 3))
     f[sim.particles.index_of(ids[-1]), 2] = -load
     sim.set_external_load(force=f)
-    sim.run(steps=int(40.0 / (omega * sim.dt)) + 1)
+    sim.run(steps=int(80.0 / (omega * sim.dt)) + 1)
     tip = -sim.particles.position[sim.particles.index_of(ids[-1]), 2]
     return tip, load * compliance, load * discrete
 
 
 @pytest.mark.parametrize("count", [5, 10, 20])
 def test_cantilever_beam_bond_chain(count):
-    """Tip deflection of a beam-bond chain = Timoshenko (bending + shear) to 1e-6: the chain is
-    exact (cantilever's docstring); what is left is the settling (40/ω₁ with γ = 2 ω₁: < 1e-8)
-    and the geometric non-linearity, of order (tip/L)² = 1e-8."""
+    """Tip deflection of a beam-bond chain = Timoshenko (bending + shear) to 1e-7: the chain is
+    exact (cantilever's docstring); what is left is the settling (80/ω₁ with γ = 2 ω₁: < 1e-9;
+    40/ω₁ left 5e-7 at N = 5) and the geometric non-linearity, of order (tip/L)² = 1e-8:
+    measured -1.0e-8 at every N (and -1e-10 with the load ten times smaller, so it is the
+    non-linearity)."""
     tip, theory, _ = cantilever(count, "beam")
-    assert tip == pytest.approx(theory, rel=1e-6)
+    assert tip == pytest.approx(theory, rel=1e-7)
 
 
 @pytest.mark.slow
 def test_cantilever_beam_bond_chain_50():
     tip, theory, _ = cantilever(50, "beam")
-    assert tip == pytest.approx(theory, rel=1e-6)
+    assert tip == pytest.approx(theory, rel=1e-7)
 
 
 @pytest.mark.parametrize("count", [5, 20])
 def test_cantilever_parallel_bond_chain(count):
     """The parallel-bond chain against its exact discrete value (Timoshenko with κ = 1 less the
-    trapezoid term, cantilever's docstring) to 1e-6, as the beam's; and against the continuum
-    formula with κ = 1 only to that term's size, 1/(4 (N - 1)²) of the bending part."""
+    trapezoid term, cantilever's docstring) to 1e-7, as the beam's; and against the continuum
+    formula with κ = 1 only to that term's size, 1/(4 (N - 1)²) of the bending part (measured
+    -1.5 % at N = 5, -6.9e-4 at N = 20; against the discrete value -1.0e-8)."""
     tip, continuum, discrete = cantilever(count, "parallel")
-    assert tip == pytest.approx(discrete, rel=1e-6)
+    assert tip == pytest.approx(discrete, rel=1e-7)
     assert abs(tip / continuum - 1.0) < 1.0 / (4.0 * (count - 1) ** 2)

@@ -94,7 +94,7 @@ def angular_momentum(sim) -> np.ndarray:
             + (s.inertia[:, None] * s.angular_velocity).sum(axis=0))
 
 
-def block(n: int = 3, speed: float = 1e-3, seed: int = 7):
+def block(n: int = 3, speed: float = 1e-3, seed: int = 7, upper=(0.02, 0.02, 0.02)):
     """A free n × n × n simple cubic block of bonded spheres (bonds to the six nearest
     neighbours) with random velocities (normal, std ``speed``, less their mean: zero net
     momentum) and spins (std speed/R); displacements stay ~1e-8 m, far inside the 20 µm gaps."""
@@ -103,8 +103,7 @@ def block(n: int = 3, speed: float = 1e-3, seed: int = 7):
     velocity = rng.normal(0.0, speed, (len(grid), 3))
     velocity -= velocity.mean(axis=0)
     spin = rng.normal(0.0, speed / R, (len(grid), 3))
-    sim = gr.Simulation(domain=gr.Box((-0.01,) * 3, (0.02,) * 3), gravity=(0.0, 0.0, 0.0),
-                        threads=1)
+    sim = gr.Simulation(domain=gr.Box((-0.01,) * 3, upper), gravity=(0.0, 0.0, 0.0), threads=1)
     sim.add_material(gr.Material("grain", DENSITY, 1e7, 0.3))
     ids = sim.add_particles(grid * SPACING, R, "grain", velocity=velocity, angular_velocity=spin)
     index = {tuple(g): k for k, g in enumerate(grid.tolist())}
@@ -228,3 +227,72 @@ def test_rod_bending_stiffness_converges():
     limit = math.pi * R**2 / SPACING**2
     assert np.all(np.diff(ratios) > 0) and ratios[-1] < limit
     assert limit - ratios[-1] < 0.02 * limit  # n = 5: 1.1 % short of the limit (lattice 1.1 %)
+
+
+def test_unequal_spheres_conserve_momenta():
+    """Bonds between unequal spheres put the bond centre off the midpoint (lever arms
+    l_A = R_A + g/2, l_B = R_B + g/2): a bent, branched cluster of five spheres of radii 0.6 to
+    1.2 mm (four bonds, gaps 0.02 mm, not in a line), random velocities and spins, undamped,
+    5000 steps. The linear momentum and the angular momentum about the centre of mass stay at
+    their start to round-off (1e-12 of their scales, as the block's), the energy without drift
+    (first and last tenth to 1e-4, as the block's)."""
+    radii = np.array([1.0, 0.6, 0.8, 1.2, 0.7]) * R
+    gap = 0.02 * R
+    sim = gr.Simulation(domain=gr.Box((-0.01,) * 3, (0.01,) * 3), gravity=(0.0, 0.0, 0.0),
+                        threads=1)
+    sim.add_material(gr.Material("grain", DENSITY, 1e7, 0.3))
+    # each sphere placed at R_a + R_b + gap from its parent, in a fixed direction: 0 - 1 - 2
+    # in a bent row, 3 off 1, 4 off 0
+    directions = {1: (0, np.array([1.0, 0.0, 0.0])), 2: (1, np.array([0.6, 0.8, 0.0])),
+                  3: (1, np.array([0.0, 0.0, 1.0])), 4: (0, np.array([0.0, -0.6, 0.8]))}
+    position = np.zeros((5, 3))
+    for child, (parent, direction) in directions.items():
+        position[child] = position[parent] + (radii[parent] + radii[child] + gap) * direction
+    rng = np.random.default_rng(11)
+    velocity = rng.normal(0.0, 1e-3, (5, 3))
+    spin = rng.normal(0.0, 1.0, (5, 3))
+    ids = sim.add_particles(position, radii, "grain", velocity=velocity, angular_velocity=spin)
+    pairs = [[ids[parent], ids[child]] for child, (parent, _) in directions.items()]
+    sim.add_bonds(law(), pairs=pairs)
+    sim.prepare()
+    s = sim.particles
+    centre = np.average(s.position, axis=0, weights=s.mass)
+    p_scale = float((s.mass * np.linalg.norm(s.velocity, axis=1)).sum())
+    l_scale = float((s.mass * np.linalg.norm(s.position - centre, axis=1)
+                     * np.linalg.norm(s.velocity, axis=1)).sum()
+                    + (s.inertia * np.linalg.norm(s.angular_velocity, axis=1)).sum())
+    p0, l0 = sim.momentum.copy(), angular_momentum(sim)
+    energies = []
+    for _ in range(100):
+        sim.run(steps=50)
+        energies.append(energy(sim))
+        assert np.abs(sim.momentum - p0).max() < 1e-12 * p_scale
+        assert np.abs(angular_momentum(sim) - l0).max() < 1e-12 * l_scale
+    energies = np.array(energies)
+    assert energies[-10:].mean() == pytest.approx(energies[:10].mean(), rel=1e-4)
+    assert sim.contact_count == 0
+
+
+def test_drifting_block_moves_as_the_block_at_rest():
+    """Galilean invariance through the neighbour-list rebuilds and the spatial sort (the bonds
+    follow the particles' slots, granum.bonding.bond_set.reindex): the block of the energy test
+    given an extra uniform 2 m/s along x travels ~22 mm in 20 000 steps (≫ the 0.2 mm skin: the
+    lists rebuild 218 times and the particles are re-sorted, the slots of the bonds' pairs
+    changing), and its internal motion, positions less the drift, equals the block's at rest to
+    1e-8 of the internal displacements (~3e-6 m: the block's slow rigid turn from its random
+    angular momentum, and its vibration): the two runs differ by the round-off of ~2 cm
+    coordinates only (~1e-18 m a step; measured 8.5e-11 of the displacements, 3e-16 m)."""
+    drift = np.array([2.0, 0.0, 0.0])
+    still, moving = block(), block(upper=(0.05, 0.02, 0.02))
+    moving.particles.velocity += drift
+    start = still.particles.position[np.argsort(still.particles.ids)]  # by id
+    slots_before = moving.particles.ids.copy()
+    still.run(steps=20000)
+    moving.run(steps=20000)
+    assert not np.array_equal(moving.particles.ids, slots_before)  # re-sorted
+    assert moving.statistics["rebuilds"] > 50
+    travelled = drift * moving.time
+    a = still.particles.position[np.argsort(still.particles.ids)] - start
+    b = moving.particles.position[np.argsort(moving.particles.ids)] - start - travelled
+    assert np.abs(b - a).max() < 1e-8 * np.abs(a).max()
+    assert moving.bond_energy == pytest.approx(still.bond_energy, rel=1e-8)
