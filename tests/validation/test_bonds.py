@@ -276,20 +276,22 @@ def test_unequal_spheres_conserve_momenta():
 def test_drifting_block_moves_as_the_block_at_rest():
     """Galilean invariance through the neighbour-list rebuilds and the spatial sort (the bonds
     follow the particles' slots, granum.bonding.bond_set.reindex): the block of the energy test
-    given an extra uniform 2 m/s along x travels ~22 mm in 20 000 steps (≫ the 0.2 mm skin: the
+    given an extra uniform 2 m/s along z travels ~22 mm in 20 000 steps (≫ the 0.2 mm skin: the
     lists rebuild 218 times and the particles are re-sorted, the slots of the bonds' pairs
     changing), and its internal motion, positions less the drift, equals the block's at rest to
     1e-8 of the internal displacements (~3e-6 m: the block's slow rigid turn from its random
     angular momentum, and its vibration): the two runs differ by the round-off of ~2 cm
-    coordinates only (~1e-18 m a step; measured 8.5e-11 of the displacements, 3e-16 m)."""
-    drift = np.array([2.0, 0.0, 0.0])
-    still, moving = block(), block(upper=(0.05, 0.02, 0.02))
+    coordinates only (~1e-18 m a step; measured 5.3e-11 of the displacements, 2e-16 m)."""
+    drift = np.array([0.0, 0.0, 2.0])  # along z: the sort's slowest key (along x it kept order)
+    still, moving = block(), block(upper=(0.02, 0.02, 0.05))
     moving.particles.velocity += drift
     start = still.particles.position[np.argsort(still.particles.ids)]  # by id
-    slots_before = moving.particles.ids.copy()
+    orders = {tuple(moving.particles.ids)}
     still.run(steps=20000)
-    moving.run(steps=20000)
-    assert not np.array_equal(moving.particles.ids, slots_before)  # re-sorted
+    for _ in range(40):
+        moving.run(steps=500)
+        orders.add(tuple(moving.particles.ids))
+    assert len(orders) > 1  # re-sorted: the slots of the bonds' pairs changed
     assert moving.statistics["rebuilds"] > 50
     travelled = drift * moving.time
     a = still.particles.position[np.argsort(still.particles.ids)] - start
