@@ -288,6 +288,44 @@ def test_dt_after_break_is_the_step_in_use():
     assert sim.dt == pytest.approx(used, rel=1e-12)  # fails: TimeStepError (or 8× larger)
 
 
+@pytest.mark.xfail(strict=True, reason="engine bug (granum/kernels/bonds.py): the bond pass "
+                   "projects the half-step relative velocity v_{n+1/2} (the step's chord) on the "
+                   "end-of-step normal n_{n+1}, so a rigid rotation reads as a separation "
+                   "d (ω dt)²/2 per step and a spinning bonded pair contracts at a strain rate "
+                   "ω² dt/2 (first order in dt)")
+def test_spinning_pair_keeps_its_length():
+    """A free bonded pair spun rigidly about z (normal to the bond: v = ω × x, both spheres
+    spinning at ω), ω = 1170 rad/s, ~1.5 turns (6000 steps, ω dt = 1.6e-3). Its length should
+    stay the centripetally stretched one, K_n (d - L) = m ω² d/2 (strain 1.84e-5, the pair
+    oscillating about it from its unstretched start): the mean over the last 1000 steps (~40
+    axial periods) within 2e-6 of it (the averaged oscillation and the O(dt²) error of a
+    consistent scheme, ~ω³ dt² t ~ 2e-5 of the stretch, leave less: a copy of the pass that
+    projects (v_B - v_A) on the mid-step normal, (n_old + n_new)/|n_old + n_new|, settles on
+    a mean strain of 1.86e-5 to 1.91e-5 at dt, dt/2, dt/4, and passes). Measured: -6.7e-3 after
+    6000 steps; -7.24e-3, -3.63e-3, -1.80e-3 at the end of 0.0079 s with dt, dt/2, dt/4 against
+    the predicted -ω² dt t/2 = -7.21e-3, -3.63e-3, -1.83e-3. Left to run, the spheres close the
+    0.02 R gap and the contact law joins in."""
+    omega = np.array([0.0, 0.0, 1170.0])
+    position = np.array([[-LEVER, 0.0, 0.0], [LEVER, 0.0, 0.0]])
+    sim = gr.Simulation(domain=gr.Box((-0.01,) * 3, (0.01,) * 3), gravity=(0.0, 0.0, 0.0),
+                        threads=1)
+    sim.add_material(CONTACT)
+    ids = sim.add_particles(position, R, "grain", velocity=np.cross(omega, position),
+                            angular_velocity=np.array([omega, omega]))
+    sim.add_bonds(beam_law(), pairs=[[ids[0], ids[1]]])
+    sim.prepare()
+    sim.run(steps=5000)
+    lengths = []
+    for _ in range(100):
+        sim.run(steps=10)
+        x = sim.particles.position
+        lengths.append(np.linalg.norm(x[1] - x[0]))
+    assert sim.contact_count == 0
+    mass = sim.particles.mass[0]
+    stretched = SPACING * (1.0 + mass * omega[2] ** 2 / (2.0 * closed_form("beam")["axial"]))
+    assert np.mean(lengths) == pytest.approx(stretched, rel=2e-6)  # fails: -6.7e-3
+
+
 # -- 2. cantilever chains: Timoshenko's tip deflection --------------------------------------------
 def cantilever(count: int, kind: str, strain=1e-4) -> tuple[float, float, float]:
     """A chain of ``count`` spheres clamped at the first (fix_particles), an end load -P z on the

@@ -213,7 +213,7 @@ def test_free_beam_frequency_converges():
 def test_rod_bending_stiffness_converges():
     """benchmarks/bond_rod_stiffness.py at n = 1 ... 5 (5 to 525 spheres, aspect L/a = 4):
     E_macro/E_bond = EI/(E_bond a⁴/12) converges, the successive differences shrinking (as 1/n²
-    in the lattice value: 0.153, 0.026, 0.0099, 0.0046), towards the bonds' area fraction
+    in the lattice value: 0.153, 0.028, 0.0099, 0.0046), towards the bonds' area fraction
     π R²/s² = 0.770. Each resolution is within 0.5 % of the lattice value
     E_bond (A_b Σ z² + n² I_b) (measured +0.36 % at n = 2 down to +0.005 % at 5: the end layers
     where the moment enters as forces only, which the fit over the middle half of a rod only
