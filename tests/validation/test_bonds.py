@@ -94,7 +94,8 @@ def angular_momentum(sim) -> np.ndarray:
             + (s.inertia[:, None] * s.angular_velocity).sum(axis=0))
 
 
-def block(n: int = 3, speed: float = 1e-3, seed: int = 7, upper=(0.02, 0.02, 0.02)):
+def block(n: int = 3, speed: float = 1e-3, seed: int = 7, upper=(0.02, 0.02, 0.02),
+          threads: int = 1):
     """A free n × n × n simple cubic block of bonded spheres (bonds to the six nearest
     neighbours) with random velocities (normal, std ``speed``, less their mean: zero net
     momentum) and spins (std speed/R); displacements stay ~1e-8 m, far inside the 20 µm gaps."""
@@ -103,7 +104,8 @@ def block(n: int = 3, speed: float = 1e-3, seed: int = 7, upper=(0.02, 0.02, 0.0
     velocity = rng.normal(0.0, speed, (len(grid), 3))
     velocity -= velocity.mean(axis=0)
     spin = rng.normal(0.0, speed / R, (len(grid), 3))
-    sim = gr.Simulation(domain=gr.Box((-0.01,) * 3, upper), gravity=(0.0, 0.0, 0.0), threads=1)
+    sim = gr.Simulation(domain=gr.Box((-0.01,) * 3, upper), gravity=(0.0, 0.0, 0.0),
+                        threads=threads)
     sim.add_material(gr.Material("grain", DENSITY, 1e7, 0.3))
     ids = sim.add_particles(grid * SPACING, R, "grain", velocity=velocity, angular_velocity=spin)
     index = {tuple(g): k for k, g in enumerate(grid.tolist())}
@@ -298,3 +300,18 @@ def test_drifting_block_moves_as_the_block_at_rest():
     b = moving.particles.position[np.argsort(moving.particles.ids)] - start - travelled
     assert np.abs(b - a).max() < 1e-8 * np.abs(a).max()
     assert moving.bond_energy == pytest.approx(still.bond_energy, rel=1e-8)
+
+
+def test_bond_pass_same_numbers_on_one_or_two_threads():
+    """The bond pass's two parallel loops have no atomics and a fixed order of sums
+    (granum.kernels.bonds), so a 4 × 4 × 4 block (144 bonds) run 3000 steps on one thread and on
+    two ends bit for bit the same."""
+    ends = []
+    for threads in (1, 2):
+        sim = block(n=4, threads=threads)
+        sim.run(steps=3000)
+        order = np.argsort(sim.particles.ids)
+        ends.append((sim.particles.position[order], sim.particles.angular_velocity[order],
+                     sim.bond_energy))
+    assert np.array_equal(ends[0][0], ends[1][0]) and np.array_equal(ends[0][1], ends[1][1])
+    assert ends[0][2] == ends[1][2]
