@@ -302,10 +302,12 @@ def test_drifting_block_moves_as_the_block_at_rest():
     assert moving.bond_energy == pytest.approx(still.bond_energy, rel=1e-8)
 
 
+@pytest.mark.slow
 def test_bond_pass_same_numbers_on_one_or_two_threads():
     """The bond pass's two parallel loops have no atomics and a fixed order of sums
     (granum.kernels.bonds), so a 4 × 4 × 4 block (144 bonds) run 3000 steps on one thread and on
-    two ends bit for bit the same."""
+    two ends bit for bit the same. Slow: two threads compile a kernel of their own (~25 s
+    cold)."""
     ends = []
     for threads in (1, 2):
         sim = block(n=4, threads=threads)
