@@ -27,8 +27,8 @@ from ..kernels.bundles import Bonds
 from ..models.bond.strength import SHEAR, TENSILE, sample_strengths
 
 #: the per-bond arrays, in the order of granum.kernels.bundles.Bonds (before the CSR and base)
-_FIELDS = ("pair", "stiffness", "damping", "radius", "strength", "state", "stress", "broken",
-           "break_step", "break_point", "load")
+_FIELDS = ("pair", "stiffness", "damping", "radius", "length", "strength", "state", "stress",
+           "broken", "break_step", "break_point", "load")
 #: host-only per-bond arrays that a checkpoint also keeps
 _HOST_FIELDS = ("law",)
 _RECORD_FIELDS = ("time", "point", "mode", "ids")
@@ -52,6 +52,7 @@ class BondSet:
         self.stiffness = np.zeros((0, 4))
         self.damping = np.zeros((0, 4))
         self.radius = np.zeros(0)
+        self.length = np.zeros(0)
         self.strength = np.zeros((0, 2))
         self.state = np.zeros((0, STATE_WIDTH))
         self.stress = np.zeros((0, 2))
@@ -117,6 +118,7 @@ class BondSet:
             index = len(self.laws)
             self.laws.append(law)
         new = {"pair": pairs, "stiffness": stiffness, "damping": damping, "radius": radius,
+               "length": length,
                "strength": strength, "state": state, "stress": np.zeros((count, 2)),
                "broken": np.zeros(count, dtype=np.int64),
                "break_step": np.full(count, -1, dtype=np.int64),
@@ -182,17 +184,18 @@ class BondSet:
     def critical_time_step(self) -> float:
         """A lower bound of the stability limit of the bond springs (s), math.inf without
         bonds: 2/ω_max with ω_max² bounded by Gershgorin's theorem on each particle's row of
-        the stiffness matrix, ω_i² ≤ 2 Σ K / m_i over its intact bonds (translation: the larger
+        the stiffness matrix, ω_i² ≤ 2 Σ K / m_i over its bonds (translation: the larger
         of K_n and K_s; rotation, with I_i: the larger of K_t and K_b + K_s l², the shear
         spring acting at the lever l = the sphere's radius); a bound where the bonded spheres
         have one mass (the theorem applies to M⁻¹K there), an estimate otherwise. Exact for
-        two equal spheres in tension. Frozen particles (zero inverse mass) set no limit."""
-        live = self.intact
-        if not live.any():
+        two equal spheres in tension. Frozen particles (zero inverse mass) set no limit. Every
+        bond made counts, broken or not, so the step a run was prepared with stays the step
+        it reports and checks as its bonds break."""
+        if len(self) == 0:
             return math.inf
         s = self.particles
-        pair = self.pair[live]
-        k = self.stiffness[live]
+        pair = self.pair
+        k = self.stiffness
         n = len(s)
         translation = np.zeros(n)
         rotation = np.zeros(n)

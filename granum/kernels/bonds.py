@@ -26,6 +26,15 @@ two surfaces: at l_A = R_A + g/2 from A's centre and l_B = R_B + g/2 from B's, g
 v = (v_B + ω_B × (-l_B n)) - (v_A + ω_A × (l_A n)); the bond's force F on B acts there, so the
 torque on B about its centre is M + (-l_B n) × F, on A -M + (l_A n) × (-F).
 
+The normal force. A linear spring started unstressed at the length L₀ the bond was made at
+holds F_n = K_n (L₀ - d), which is what PC 2004's increments ΔF_n = -K_n v_n dt add up to when
+the pair does not turn; the pass takes it from the length itself. Summed increments would not
+follow a turning pair: over a step the half-step velocity is the chord of the centres' paths,
+and its part along the end-of-step normal reads a rigid turn of θ per step as a stretch of
+d θ²/2, so that a spinning bonded pair shrank at a strain rate of ω² dt/2
+(tests/bonding/test_bond_checks.py). The shear force and the moments stay incremental (they
+need the history of the contact plane).
+
 Damping. Mass-proportional damping of every bonded particle, -γ m v and -γ I ω
 (``bonds.mass_damping`` γ in 1/s, zero by default): the part of Rayleigh damping that acts on
 the slow, global modes of a bonded body (a bent straw, a loaded clod), so a quasi-static test
@@ -57,7 +66,11 @@ STATE_WIDTH = 11
 LOAD_WIDTH = 9
 
 
-@njit(parallel=True, cache=True, error_model="numpy", fastmath={"contract"})
+# Not cached on its own: Numba keys a function's cache on its own file only, and this one
+# inlines the shared increment of granum/models/bond/increment.py, so an edit there would leave
+# a stale cached pass. The stepping kernel that calls it (granum.models.contact.compose, named
+# by a hash of these files and the bond laws') keeps its machine code in its own cache.
+@njit(parallel=True, error_model="numpy", fastmath={"contract"})
 def bond_loads(update, step, dt, particles, bonds, extra_force, extra_torque):
     """The bond pass of one step (module docstring); a bond that fails records ``step`` (the
     index of the step in the host's chunk) and where it was, and carries nothing from then on.
@@ -71,6 +84,7 @@ def bond_loads(update, step, dt, particles, bonds, extra_force, extra_torque):
     stiffness = bonds.stiffness
     damping = bonds.damping
     bond_radius = bonds.radius
+    rest_length = bonds.length
     strength = bonds.strength
     state = bonds.state
     stress = bonds.stress
@@ -97,11 +111,12 @@ def bond_loads(update, step, dt, particles, bonds, extra_force, extra_torque):
         dx = position[j, 0] - position[i, 0]
         dy = position[j, 1] - position[i, 1]
         dz = position[j, 2] - position[i, 2]
-        inverse_distance = 1.0 / math.sqrt(dx * dx + dy * dy + dz * dz)
+        distance = math.sqrt(dx * dx + dy * dy + dz * dz)
+        inverse_distance = 1.0 / distance
         nx = dx * inverse_distance
         ny = dy * inverse_distance
         nz = dz * inverse_distance
-        half_gap = 0.5 * (1.0 / inverse_distance - radius[i] - radius[j])
+        half_gap = 0.5 * (distance - radius[i] - radius[j])
         lever_a = radius[i] + half_gap
         lever_b = radius[j] + half_gap
         wax = angular_velocity[i, 0]
@@ -122,12 +137,15 @@ def bond_loads(update, step, dt, particles, bonds, extra_force, extra_torque):
         wz = wbz - waz
         if update:
             spin = 0.5 * ((wax + wbx) * nx + (way + wby) * ny + (waz + wbz) * nz)
-            (fn, fsx, fsy, fsz, mt, mbx, mby, mbz, _, _, _, sigma_max,
+            (stepped, fsx, fsy, fsz, mt, mbx, mby, mbz, _, _, _, sigma_max,
              tau_max) = bond_increment(
                 nx, ny, nz, vx, vy, vz, wx, wy, wz, spin, dt, stiffness[b, 0], stiffness[b, 1],
                 stiffness[b, 2], stiffness[b, 3], bond_radius[b], state[b, 0], state[b, 1],
                 state[b, 2], state[b, 3], state[b, 4], state[b, 5], state[b, 6], state[b, 7],
                 state[b, 8], state[b, 9], state[b, 10])
+            # the normal force from the length itself (module docstring, "The normal force")
+            fn = stiffness[b, 0] * (rest_length[b] - distance)
+            sigma_max += (stepped - fn) / (math.pi * bond_radius[b] * bond_radius[b])
             stress[b, 0] = sigma_max
             stress[b, 1] = tau_max
             mode = breaks(sigma_max, tau_max, strength[b, 0], strength[b, 1])

@@ -151,6 +151,7 @@ class Bonds(NamedTuple):
     stiffness: np.ndarray  # (B, 4) K_n, K_s (N/m), K_t, K_b (N m/rad)
     damping: np.ndarray  # (B, 4) c_n, c_s (N s/m), c_t, c_b (N m s/rad)
     radius: np.ndarray  # (B,) bond radius, m
+    length: np.ndarray  # (B,) centre distance when the bond was made (unstressed), m
     strength: np.ndarray  # (B, 2) tensile and shear strength, Pa
     state: np.ndarray  # (B, STATE_WIDTH) stored forces and moments, last normal
     stress: np.ndarray  # (B, 2) peak tensile and shear stress of the last update, Pa
@@ -170,6 +171,6 @@ def empty_bonds(n_particles: int = 0) -> Bonds:
     v = np.zeros((0, 3))
     i = np.zeros(0, dtype=np.int64)
     return Bonds(np.zeros((0, 2), dtype=np.int64), np.zeros((0, 4)), np.zeros((0, 4)),
-                 np.zeros(0), np.zeros((0, 2)), np.zeros((0, 11)), np.zeros((0, 2)), i,
+                 np.zeros(0), np.zeros(0), np.zeros((0, 2)), np.zeros((0, 11)), np.zeros((0, 2)), i,
                  i.copy(), v, np.zeros((0, 9)), np.zeros(n_particles + 1, dtype=np.int64),
                  i.copy(), v.copy(), v.copy(), np.zeros(1))

@@ -269,10 +269,6 @@ def test_bending_breaks_at_strength():
     assert sim.bonds.records["time"][0] == pytest.approx(sim.time, rel=1e-12)
 
 
-@pytest.mark.xfail(strict=True, reason="engine bug: Simulation.dt recomputes the bonds' limit "
-                   "from the bonds intact now, so once they break it reports (or, with "
-                   "bonds.mass_damping set, raises TimeStepError for) a step that is not the "
-                   "one in use")
 def test_dt_after_break_is_the_step_in_use():
     """``sim.dt`` ("the time step in use") after every bond broke: the run keeps the step it
     was prepared with (sim.time advances by it), the property should say so, and not raise."""
@@ -285,14 +281,9 @@ def test_dt_after_break_is_the_step_in_use():
     before = sim.time
     sim.run(steps=1)
     assert sim.time - before == pytest.approx(used, rel=1e-12)  # the step in use is unchanged
-    assert sim.dt == pytest.approx(used, rel=1e-12)  # fails: TimeStepError (or 8× larger)
+    assert sim.dt == pytest.approx(used, rel=1e-12)  # the limit counts the broken bonds too
 
 
-@pytest.mark.xfail(strict=True, reason="engine bug (granum/kernels/bonds.py): the bond pass "
-                   "projects the half-step relative velocity v_{n+1/2} (the step's chord) on the "
-                   "end-of-step normal n_{n+1}, so a rigid rotation reads as a separation "
-                   "d (ω dt)²/2 per step and a spinning bonded pair contracts at a strain rate "
-                   "ω² dt/2 (first order in dt)")
 def test_spinning_pair_keeps_its_length():
     """A free bonded pair spun rigidly about z (normal to the bond: v = ω × x, both spheres
     spinning at ω), ω = 1170 rad/s, ~1.5 turns (6000 steps, ω dt = 1.6e-3). Its length should
@@ -323,7 +314,7 @@ def test_spinning_pair_keeps_its_length():
     assert sim.contact_count == 0
     mass = sim.particles.mass[0]
     stretched = SPACING * (1.0 + mass * omega[2] ** 2 / (2.0 * closed_form("beam")["axial"]))
-    assert np.mean(lengths) == pytest.approx(stretched, rel=2e-6)  # fails: -6.7e-3
+    assert np.mean(lengths) == pytest.approx(stretched, rel=2e-6)
 
 
 # -- 2. cantilever chains: Timoshenko's tip deflection --------------------------------------------

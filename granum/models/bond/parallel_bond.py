@@ -63,7 +63,8 @@ from .increment import bond_increment
 from .strength import BondStrengthParameters
 
 
-@njit(cache=True)
+# not cached: it inlines increment.py, whose edits Numba's cache of this file would miss
+@njit
 def parallel_bond_update(nx, ny, nz, vx, vy, vz, wx, wy, wz, normal_spin, dt,
                          normal_stiffness, shear_stiffness, bond_radius,
                          normal_force, shear_force_x, shear_force_y, shear_force_z,
