@@ -133,6 +133,9 @@ def figures(deflection, force, span, breaks):
             "peak_force_N": float(force[peak]) if force.size else math.nan,
             "deflection_at_peak_mm": float(deflection[peak]) * 1e3 if force.size else math.nan,
             "beam_theory_break_force_N": 4 * moment / span,
+            # the chain has no bond at mid-span: its most loaded bonds sit half a spacing to
+            # either side, under the moment F (span - spacing)/4
+            "chain_break_force_N": 4 * moment / (span - SPACING_FACTOR * OUTER / 2),
             "broken_bonds": breaks}
 
 
@@ -147,7 +150,9 @@ def plot(deflection, force, summary, path):
     k = summary["expected_stiffness_N_per_mm"]
     top = summary["beam_theory_break_force_N"]
     a.plot([0, top / k], [0, top], "--", label=f"beam theory, E = {YOUNGS * 1e-9:.2f} GPa")
-    a.axhline(top, color="grey", lw=0.8, ls=":", label="beam theory break force")
+    a.axhline(top, color="grey", lw=0.8, ls=":", label="beam theory break force 4M/L")
+    a.axhline(summary["chain_break_force_N"], color="grey", lw=0.8, ls="--",
+              label="the chain's break force 4M/(L - s)")
     a.set_xlabel("mid-span deflection (mm)")
     a.set_ylabel("force (N)")
     a.set_title(f"Wheat straw, three-point bending over {summary['span_mm']:.1f} mm")
