@@ -19,7 +19,11 @@ of the first part) against the bond modulus (a bonded packing is softer than its
 ratio is what a calibration of the model fixes), the tensile strength, the broken bonds by mode
 and where the segment broke.
 
-    python examples/stalk_tensile.py          # under a minute after compiling
+The case file examples/stalk_tensile.yaml holds the model; this script checks it against the
+parameters above, runs it, measures and plots.
+
+    python examples/stalk_tensile.py          # a few minutes on 2 cores
+    granum run examples/stalk_tensile.yaml    # the case alone: frames, series.csv
 """
 
 from __future__ import annotations
@@ -27,6 +31,7 @@ from __future__ import annotations
 import json
 import math
 import sys
+from pathlib import Path
 
 import numpy as np
 
@@ -37,46 +42,29 @@ try:
 except ImportError:  # run as a script
     import _common
 
-LENGTH, DIAMETER, SPHERE = 20e-3, 6e-3, 0.5e-3
-GRIP = 2e-3
-SPEED = 0.1  # m/s, the moving grip
-RIND = dict(youngs_modulus=10e9, poisson_ratio=0.3, tensile_strength=50e6,
-            shear_strength=25e6, strength_distribution="weibull", strength_spread=8.0)
+DIAMETER = 6e-3  # the case file's stalk
+GRIP = 2e-3  # length of each grip (the case file's fixed regions)
+SPEED = 0.1  # m/s, the moving grip (the case file)
+RIND = dict(youngs_modulus=10e9, tensile_strength=50e6, shear_strength=25e6)
 SOFTER = 100.0  # pith and rind-pith bonds: this many times softer and weaker
-DENSITY = 1000.0  # kg/m³ of a sphere (a green stalk)
-MASS_DAMPING = 2e4  # 1/s: quasi-static pull
 
 
-def pith_law() -> gr.BeamBond:
-    values = dict(RIND)
+CASE = Path(__file__).with_name("stalk_tensile.yaml")
+
+
+def build(threads=None):
+    """The case (examples/stalk_tensile.yaml), checked against the parameters above; returns
+    the simulation, the ids of the pulled grip and the gauge length (between the grips)."""
+    sim = gr.Simulation.from_case(CASE)
+    if threads is not None:
+        sim.threads = threads
+    rind, pith = sim.bonds.laws[0], sim.bonds.laws[1]
     for key in ("youngs_modulus", "tensile_strength", "shear_strength"):
-        values[key] = RIND[key] / SOFTER
-    return gr.BeamBond(**values)
-
-
-def build(threads=None, seed=3):
-    stalk = gr.bonding.stem(length=LENGTH, outer_diameter=DIAMETER, sphere_radius=SPHERE)
-    position = np.asarray(stalk.position)
-    margin = 2e-3
-    sim = gr.Simulation(domain=gr.Box((-margin, -DIAMETER, -DIAMETER),
-                                      (LENGTH + 5 * margin, DIAMETER, DIAMETER)),
-                        gravity=(0.0, 0.0, 0.0), threads=threads, seed=seed)
-    rind = sim.add_material(gr.Material("rind", DENSITY, RIND["youngs_modulus"], 0.3))
-    pith = sim.add_material(gr.Material("pith", DENSITY, RIND["youngs_modulus"] / SOFTER, 0.3))
-    sim.set_default_interaction(restitution=0.3, friction=0.5)
-    outer = np.asarray(stalk.group) == gr.bonding.RIND
-    ids = np.empty(len(position), dtype=np.int64)
-    ids[outer] = sim.add_particles(position[outer], SPHERE, rind)
-    ids[~outer] = sim.add_particles(position[~outer], SPHERE, pith)
-    tolerance = 0.1
-    sim.add_bonds(gr.BeamBond(**RIND), materials="rind", tolerance=tolerance)
-    sim.add_bonds(pith_law(), materials="pith", tolerance=tolerance)
-    sim.add_bonds(pith_law(), materials=("rind", "pith"), tolerance=tolerance)
-    sim.bonds.mass_damping = MASS_DAMPING
-    x = position[:, 0]
-    held, pulled = ids[x < GRIP], ids[x > x.max() - GRIP]
-    sim.fix_particles(held)
-    sim.fix_particles(pulled, velocity=(SPEED, 0.0, 0.0))
+        if getattr(rind, key) != RIND[key] or getattr(pith, key) != RIND[key] / SOFTER:
+            raise ValueError(f"{CASE.name}: the bonds' {key} is not the one of this script")
+    state = sim.particles
+    pulled = np.sort(state.ids[(state.inv_mass == 0.0) & (state.velocity[:, 0] > 0.0)])
+    x = state.position[:, 0]
     return sim, pulled, float(x.max() - x.min() - 2 * GRIP)
 
 
@@ -137,10 +125,6 @@ def main(argv=None):
     args = _common.arguments(__doc__.splitlines()[0], argv)
     out = _common.output_folder(args, "stalk_tensile")
     sim, pulled, gauge = build(args.threads)
-    duration = 0.02 * gauge / SPEED
-    sim.add_output(gr.io.ParticleVTK(every=duration / 10))  # no walls: the grips hold it
-    sim.add_output(gr.io.BondVTK(every=duration / 10))
-    sim.add_output(gr.io.SeriesCSV(every=duration / 200))
     strain, stress = run(sim, pulled, gauge, args, folder=out / "run")
     summary = {"particles": len(sim.particles), "bonds": len(sim.bonds), "dt": sim.dt,
                "gauge_length_mm": gauge * 1e3}
