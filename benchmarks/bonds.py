@@ -3,7 +3,7 @@ compressed between two plates until it fails, and what a bond costs against a co
 
 Case: spheres of radius 1 mm on a 27 × 27 × 27 simple cubic lattice (19,683 spheres), each
 bonded to its six lattice neighbours (56,862 parallel bonds, k̄_n = 2e10 Pa/m, k̄_s = 0.8e10 Pa/m,
-Weibull strengths of mean σ̄_c = 2 MPa, τ̄_c = 2 MPa, modulus 6, seeded), Hertz–Mindlin between
+Weibull strengths of mean σ̄_c = τ̄_c = 0.3 MPa, modulus 6, seeded), Hertz–Mindlin between
 the spheres and with the plates (ρ = 2500 kg/m³, E = 1e7 Pa, ν = 0.3, e = 0.5, μ = 0.5, as the
 bed benchmark), no gravity. The top plate moves down at 0.1 m/s; the bottom plate is fixed;
 dt = the default (0.2 × the bonds' stability bound).
@@ -75,7 +75,7 @@ def build(threads: int, spacing_factor: float, bonded: bool, plates: bool):
         lid.motion = gr.Translation((0.0, 0.0, -PLATE_SPEED))
     if bonded:
         law = gr.ParallelBond(normal_stiffness=2e10, shear_stiffness=0.8e10,
-                              tensile_strength=2e6, shear_strength=2e6,
+                              tensile_strength=3e5, shear_strength=3e5,
                               strength_distribution="weibull", strength_spread=6.0)
         sim.add_bonds(law, pairs=ids[neighbour_pairs()], tolerance=0.01, seed=7)
     return sim

@@ -70,3 +70,12 @@ def advance(sim, seconds, args, folder=None):
         sim.run(steps=args.steps, **options)
     else:
         sim.run(until=sim.time + seconds, **options)
+
+
+def write_summary(out: Path, summary: dict) -> dict:
+    """summary.json in ``out`` (numpy numbers as floats), printed too; returns it."""
+    import json
+
+    (out / "summary.json").write_text(json.dumps(summary, indent=2, default=float))
+    print(json.dumps(summary, indent=2, default=float))
+    return summary

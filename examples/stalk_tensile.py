@@ -28,7 +28,6 @@ parameters above, runs it, measures and plots.
 
 from __future__ import annotations
 
-import json
 import math
 import sys
 from pathlib import Path
@@ -134,9 +133,7 @@ def main(argv=None):
                    delimiter=",", header="strain,stress_Pa", comments="")
         if not args.no_plot:
             plot(strain, stress, summary, out / "stalk_tensile.png")
-    (out / "summary.json").write_text(json.dumps(summary, indent=2, default=float))
-    print(json.dumps(summary, indent=2, default=float))
-    return summary
+    return _common.write_summary(out, summary)
 
 
 if __name__ == "__main__":

@@ -29,7 +29,6 @@ published range; the break force against the beam-theory value F = 4 M / L.
 
 from __future__ import annotations
 
-import json
 import math
 import sys
 from pathlib import Path
@@ -178,9 +177,7 @@ def main(argv=None):
                    delimiter=",", header="time_s,deflection_m,force_N", comments="")
         if not args.no_plot:
             plot(deflection, force, summary, out / "straw_bending.png")
-    (out / "summary.json").write_text(json.dumps(summary, indent=2, default=float))
-    print(json.dumps(summary, indent=2, default=float))
-    return summary
+    return _common.write_summary(out, summary)
 
 
 if __name__ == "__main__":
