@@ -102,7 +102,7 @@ def fragments(sim):
 def fragment_table(masses, total):
     """Fragment counts and mass shares by size class (a sieve of mass fractions)."""
     classes = [(0.1, 1.0, "> 10 %"), (0.01, 0.1, "1-10 %"), (0.001, 0.01, "0.1-1 %"),
-               (0.0, 0.001, "< 0.1 % (one or a few grains)")]
+               (0.0, 0.001, "< 0.1 %")]
     share = masses / total
     return [{"class": name, "fragments": int(np.sum((share > low) & (share <= high))),
              "mass_fraction": float(share[(share > low) & (share <= high)].sum())}
@@ -112,6 +112,8 @@ def fragment_table(masses, total):
 def run(sim, top, height, args, folder=None, speed=PLATE_SPEED):
     """Crush to FAILED × height, count the fragments, crush on to CRUSH × height."""
     _, before = fragments(sim)  # sizes before: the packing's rattlers (spheres without a bond)
+    dt = sim.dt  # the step the run takes (sim.dt follows the intact bonds, so read it now)
+    spheres, bonds = len(sim.particles), len(sim.bonds)  # escaped spheres take their bonds
     _common.advance(sim, FAILED * height / speed, args, folder)
     failed = fragments(sim)
     _common.advance(sim, (CRUSH - FAILED) * height / speed, args, folder)
@@ -125,7 +127,7 @@ def run(sim, top, height, args, folder=None, speed=PLATE_SPEED):
     total = float(np.sum(crushed[0]))
     law = sim.bonds.laws[0]
     summary = {
-        "spheres": len(sim.particles), "bonds": len(sim.bonds), "dt_s": sim.dt,
+        "spheres": spheres, "bonds": bonds, "dt_s": dt,
         "steps": sim.step, "diameter_mm": diameter * 1e3, "mass_g": total * 1e3,
         "plate_speed_m_s": speed,
         "peak_force_N": float(force[peak]) if len(force) else 0.0,
@@ -135,7 +137,12 @@ def run(sim, top, height, args, folder=None, speed=PLATE_SPEED):
         "broken_tensile": int(np.sum(records["mode"] == 1)),
         "broken_shear": int(np.sum(records["mode"] == 2)),
         "rattlers": int(np.sum(before == 1)),
+        "first_break_mm": float(records["time"].min() * speed * 1e3) if len(records["time"])
+        else None,
     }
+    at_peak = records["time"] <= (h.time[peak] if len(force) else 0.0)
+    summary["broken_by_peak"] = {"tensile": int(np.sum(at_peak & (records["mode"] == 1))),
+                                 "shear": int(np.sum(at_peak & (records["mode"] == 2)))}
     for name, (mass, size), where in (("failed", failed, FAILED), ("crushed", crushed, CRUSH)):
         summary[name] = {
             "plate_displacement_mm": where * diameter * 1e3,
@@ -176,8 +183,8 @@ def plot(sim, top, summary, masses, path, speed=PLATE_SPEED):
                where="post", label=name)
     b.set_xlabel("plate displacement (mm)")
     b.set_ylabel("broken bonds")
-    b.set_title(f"{summary['broken_bonds']} of {summary['bonds']} bonds broken", fontsize=10)
-    b.legend()
+    b.legend(title=f"{summary['broken_bonds']} of {summary['bonds']} bonds broken",
+             title_fontsize=9)
     b.secondary_xaxis("top", functions=(lambda d: d / speed, lambda t: t * speed)).set_xlabel(
         "time (ms)")
     for name, where in (("failed", FAILED), ("crushed", CRUSH)):

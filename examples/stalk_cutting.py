@@ -10,8 +10,8 @@ The blade's wall history gives the cutting force over the blade travel, its peak
 energy ∫F dx, and the bond records the broken bonds by mode; the connected components of the
 intact bonds tell whether the straw is cut through.
 
-Mass scaling: the straw's density is multiplied by ``--density-scale`` (250) so that the time
-step, which the bonds' stability limit sets, is √250 ≈ 16 times larger
+Mass scaling: the straw's density is multiplied by ``--density-scale`` (100) so that the time
+step, which the bonds' stability limit sets, is √100 = 10 times larger
 (docs/examples/stalk_cutting.md: the effect of the scaling, measured).
 
     python examples/stalk_cutting.py           # about 2 minutes on 2 cores
@@ -48,14 +48,14 @@ TENSILE_STRENGTH = 26.2e6
 SHEAR_STRENGTH = 6.09e6
 POISSON = 0.3
 DENSITY = 1000.0
-DENSITY_SCALE = 250.0
+DENSITY_SCALE = 100.0
 #: viscous damping of every bond mode, a fraction of critical: the spheres' own ringing on
 #: their bonds dies out in a few periods (docs/examples/stalk_cutting.md: its share of the
 #: cutting energy)
 DAMPING_RATIO = 0.1
 STEEL = dict(density=7850.0, youngs_modulus=2e11, poisson_ratio=0.3)
 CONTACT = dict(restitution=0.5, friction=0.3)
-BLADE_SPEED = 0.125  # m/s
+BLADE_SPEED = 0.1  # m/s
 GAP = 0.1e-3  # between the blade's edge and the top of the straw at the start
 BLADE_WIDTH = 8e-3  # across the straw (y)
 
@@ -70,7 +70,7 @@ def build(threads=None, speed=BLADE_SPEED, density_scale=DENSITY_SCALE,
     body = straw()
     r = float(body.radius.max())
     sim = gr.Simulation(domain=gr.Box((-0.01, -0.015, -0.015), (LENGTH + 0.01, 0.015, 0.015)),
-                        gravity=(0.0, 0.0, 0.0),  # 250 times the weight would bend the straw
+                        gravity=(0.0, 0.0, 0.0),  # a hundredfold weight would bend the straw
                         contact=gr.ContactModel(normal="hertz", tangential="mindlin"),
                         threads=threads, seed=1)
     wall = sim.add_material(gr.Material("straw", DENSITY * density_scale, YOUNGS_MODULUS,
@@ -127,6 +127,8 @@ def smoothed(travel, force, window=0.1e-3):
 
 
 def run(sim, blade, clamps, travel, args, speed=BLADE_SPEED, folder=None):
+    dt = sim.dt  # the step the run takes (sim.dt follows the intact bonds, so read it now)
+    spheres, bonds = len(sim.particles), len(sim.bonds)  # escaped spheres take their bonds
     with warnings.catch_warnings():
         # spheres of the kerf, cut free, fly off at a few m/s (the strain energy of their
         # bonds); those that leave the domain are removed and counted in statistics["escaped"]
@@ -139,7 +141,7 @@ def run(sim, blade, clamps, travel, args, speed=BLADE_SPEED, folder=None):
     mean = smoothed(x, force)
     records = sim.bonds.records
     summary = {
-        "spheres": len(sim.particles), "bonds": len(sim.bonds), "dt_s": sim.dt,
+        "spheres": spheres, "bonds": bonds, "dt_s": dt,
         "steps": sim.step, "blade_speed_m_s": speed,
         "density_kg_m3": float(sim.materials[0].density), "blade_travel_mm": travel * 1e3,
         "peak_force_N": float(force.max()) if len(force) else 0.0,
