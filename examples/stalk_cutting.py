@@ -178,11 +178,15 @@ def plot(sim, blade, summary, path, speed=BLADE_SPEED):
     a.set_ylabel("cutting force on the blade (N)")
     a.set_title(f"peak {summary['peak_force_0.1mm_mean_N']:.1f} N (0.1 mm mean), energy "
                 f"{summary['cutting_energy_mJ']:.2f} mJ", fontsize=10)
-    a.legend(fontsize=8)
     e = a.twinx()
     e.plot(x * 1e3, np.concatenate([[0.0], np.cumsum(0.5 * (force[1:] + force[:-1])
-                                                      * np.diff(x))]) * 1e3, color="C3")
+                                                      * np.diff(x))]) * 1e3, color="C3",
+           label="∫F dx (right)")
     e.set_ylabel("∫F dx (mJ)", color="C3")
+    e.set_ylim(bottom=0.0)
+    lines = a.get_legend_handles_labels()
+    more = e.get_legend_handles_labels()
+    a.legend(lines[0] + more[0], lines[1] + more[1], fontsize=8, loc="center right")
     records = sim.bonds.records
     order = np.argsort(records["time"], kind="stable")
     t = records["time"][order] * speed * 1e3
