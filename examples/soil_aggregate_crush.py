@@ -1,6 +1,6 @@
 """A bonded soil aggregate crushed between two plates: force, tensile strength, fragments.
 
-A spherical soil aggregate 13 mm across (``granum.bonding.aggregate``: about 1,000 spheres of
+A spherical soil aggregate 12 mm across (``granum.bonding.aggregate``: about 1,000 spheres of
 0.5 mm radius in a random dense packing, joined by about 3,000 parallel bonds with Weibull
 strengths) lies on a fixed steel plate; a second plate comes down on it at a constant speed
 (``Translation``) and crushes it to half its height. The top plate's wall history gives the
@@ -9,7 +9,7 @@ strength after Dexter & Kroesbergen (1985), Y = 0.576 F / d², the bond records 
 bonds by mode over time, and the connected components of the intact-bond graph the fragments
 after failure (``scipy.sparse.csgraph.connected_components``).
 
-    python examples/soil_aggregate_crush.py           # about 2 minutes on 2 cores
+    python examples/soil_aggregate_crush.py           # under a minute on 2 cores
 """
 
 from __future__ import annotations

@@ -14,7 +14,7 @@ Mass scaling: the straw's density is multiplied by ``--density-scale`` (100) so 
 step, which the bonds' stability limit sets, is √100 = 10 times larger
 (docs/examples/stalk_cutting.md: the effect of the scaling, measured).
 
-    python examples/stalk_cutting.py           # about 2 minutes on 2 cores
+    python examples/stalk_cutting.py           # about a minute on 2 cores
 """
 
 from __future__ import annotations
