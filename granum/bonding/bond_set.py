@@ -88,7 +88,9 @@ class BondSet:
 
     @property
     def broken_count(self) -> int:
-        return int(np.count_nonzero(self.broken))
+        """Bonds broken so far: the recorded breaks, which stay when a particle of a broken
+        bond leaves the simulation (an outlet, an escape) and its row goes."""
+        return int(self.records["time"].shape[0])
 
     # -- making bonds ------------------------------------------------------------------------
     def add(self, law, pairs, rng, damping_ratio: float = 0.0) -> np.ndarray:
