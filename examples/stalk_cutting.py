@@ -81,11 +81,13 @@ def build(threads=None, speed=BLADE_SPEED, density_scale=DENSITY_SCALE,
     ids = sim.add_particles(body.position, body.radius, wall)
     law = gr.BeamBond(youngs_modulus=YOUNGS_MODULUS, poisson_ratio=POISSON,
                       tensile_strength=TENSILE_STRENGTH, shear_strength=SHEAR_STRENGTH)
-    # the stem's pairs: ring and section neighbours, up to its largest gap (0.15 r)
-    sim.add_bonds(law, pairs=ids[body.pairs], tolerance=0.2, damping_ratio=damping_ratio)
     x = body.position[:, 0]
     clamps = [ids[x < CLAMP], ids[x > LENGTH - CLAMP]]
+    # held before they are bonded, as a case file orders them (a bond's damping sees the
+    # clamped sphere's infinite mass)
     sim.fix_particles(np.concatenate(clamps))
+    # the stem's pairs: ring and section neighbours, up to its largest gap (0.15 r)
+    sim.add_bonds(law, pairs=ids[body.pairs], tolerance=0.2, damping_ratio=damping_ratio)
     # the blade in the plane of the middle section's centres: that ring is the kerf
     sections = np.unique(np.round(x, 9))
     cut = float(sections[np.argmin(np.abs(sections - LENGTH / 2))])
