@@ -271,7 +271,8 @@ def test_bending_breaks_at_strength():
 
 def test_dt_after_break_is_the_step_in_use():
     """``sim.dt`` ("the time step in use") after every bond broke: the run keeps the step it
-    was prepared with (sim.time advances by it), the property should say so, and not raise."""
+    was prepared with (sim.time advances by it), and the property says so, without raising
+    (the bonds' limit counts broken bonds: it once recomputed it from the intact ones)."""
     sim, ids = chain(2, beam_law(tensile=SIGMA_C, shear=1e3 * SIGMA_C))
     used = sim.dt
     sim.bonds.mass_damping = 1.5 / used  # γ dt = 1.5 < 2: allowed for the step in use
@@ -290,12 +291,11 @@ def test_spinning_pair_keeps_its_length():
     stay the centripetally stretched one, K_n (d - L) = m ω² d/2 (strain 1.84e-5, the pair
     oscillating about it from its unstretched start): the mean over the last 1000 steps (~40
     axial periods) within 2e-6 of it (the averaged oscillation and the O(dt²) error of a
-    consistent scheme, ~ω³ dt² t ~ 2e-5 of the stretch, leave less: a copy of the pass that
-    projects (v_B - v_A) on the mid-step normal, (n_old + n_new)/|n_old + n_new|, settles on
-    a mean strain of 1.86e-5 to 1.91e-5 at dt, dt/2, dt/4, and passes). Measured: -6.7e-3 after
-    6000 steps; -7.24e-3, -3.63e-3, -1.80e-3 at the end of 0.0079 s with dt, dt/2, dt/4 against
-    the predicted -ω² dt t/2 = -7.21e-3, -3.63e-3, -1.83e-3. Left to run, the spheres close the
-    0.02 R gap and the contact law joins in."""
+    consistent scheme, ~ω³ dt² t ~ 2e-5 of the stretch, leave less). Before the normal force
+    was taken from the length (granum/kernels/bonds.py), summed increments along the
+    end-of-step normal shrank it: -6.7e-3 after 6000 steps; -7.24e-3, -3.63e-3, -1.80e-3 at
+    the end of 0.0079 s with dt, dt/2, dt/4 against the predicted -ω² dt t/2 = -7.21e-3,
+    -3.63e-3, -1.83e-3."""
     omega = np.array([0.0, 0.0, 1170.0])
     position = np.array([[-LEVER, 0.0, 0.0], [LEVER, 0.0, 0.0]])
     sim = gr.Simulation(domain=gr.Box((-0.01,) * 3, (0.01,) * 3), gravity=(0.0, 0.0, 0.0),
