@@ -46,7 +46,7 @@ granum.bonding.bond_set; an empty array when no bond is damped), is added to the
 but not to the stored elastic ones, so breakage sees the elastic stresses only; zero by default
 (PC 2004 damp the particles instead).
 
-Cost. About 60-65 ns per intact bond and step on one core of the 2-core development machine
+Cost. About 60-70 ns per intact bond and step on one core of the 2-core development machine
 (benchmarks/bonds.py), some 250 floating-point operations, four square roots, a sine and a
 cosine: arithmetic-bound (a full fast-math build gained only 15 %; fused multiply-adds, the
 ``contract`` flag the pair loop also uses, 10 %, kept).
