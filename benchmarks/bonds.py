@@ -1,9 +1,10 @@
 """Bonded-block benchmark (issue #11): a bonded block of ~20,000 spheres (~57,000 bonds)
 compressed between two plates until it fails, and what a bond costs against a contact.
 
-Case: spheres of radius 1 mm on a 27 × 27 × 27 simple cubic lattice (19,683 spheres), each
-bonded to its six lattice neighbours (56,862 parallel bonds, k̄_n = 2e10 Pa/m, k̄_s = 0.8e10 Pa/m,
-Weibull strengths of mean σ̄_c = τ̄_c = 0.3 MPa, modulus 6, seeded), Hertz–Mindlin between
+Case: a random dense packing (granum.bonding.random_dense, solid fraction 0.55, seeded) of
+spheres of radius 1 mm in a cube 54 mm wide, bonded within 0.1 r (about 20,600 spheres and
+60,000 parallel bonds, k̄_n = 2e10 Pa/m, k̄_s = 0.8e10 Pa/m,
+Weibull strengths of mean σ̄_c = τ̄_c = 0.1 MPa, modulus 6, seeded), Hertz–Mindlin between
 the spheres and with the plates (ρ = 2500 kg/m³, E = 1e7 Pa, ν = 0.3, e = 0.5, μ = 0.5, as the
 bed benchmark), no gravity. The top plate moves down at 0.1 m/s; the bottom plate is fixed;
 dt = the default (0.2 × the bonds' stability bound).
@@ -12,8 +13,9 @@ Figures (particle-steps per second of the whole step, the time share of the bond
 broken bonds):
 
 - the bonded block, timed over ``--steps`` steps of the compression;
-- cost per bond against cost per touching Hertz–Mindlin contact, from three runs of the same
-  lattice: touching unbonded (every neighbour pair a touching contact: centres 0.1 % closer
+- cost per bond against cost per touching Hertz–Mindlin contact, from three runs of a
+  27 × 27 × 27 simple cubic lattice of the same spheres (19,683 spheres, 56,862 bonds to the six
+  neighbours): touching unbonded (every neighbour pair a touching contact: centres 0.1 % closer
   than 2 r), gapped unbonded (the same list, no touching contact: 0.1 % farther apart) and
   touching bonded (both): a contact costs (touching − gapped) / contacts per step, a bond
   (bonded − touching) / bonds per step;
@@ -57,7 +59,10 @@ def neighbour_pairs() -> np.ndarray:
     return np.concatenate(pairs)
 
 
-def build(threads: int, spacing_factor: float, bonded: bool, plates: bool):
+def build(threads: int, spacing_factor: float, bonded: bool, plates: bool,
+          random: bool = False):
+    """The lattice (centres ``spacing_factor`` × 2 r apart, bonded to its six neighbours), or
+    with ``random`` the random dense block of the same size (bonded within 0.1 r)."""
     import granum as gr
 
     spacing = 2.0 * RADIUS * spacing_factor
@@ -68,16 +73,22 @@ def build(threads: int, spacing_factor: float, bonded: bool, plates: bool):
                         gravity=(0.0, 0.0, 0.0), threads=threads)
     grain = sim.add_material(gr.Material("soil", DENSITY, YOUNGS, POISSON))
     sim.set_default_interaction(restitution=0.5, friction=0.5)
-    ids = sim.add_particles(lattice(spacing), RADIUS, grain)
+    if random:
+        body = gr.bonding.random_dense((0, 0, 0), (top, top, top), RADIUS, seed=7)
+        ids = sim.add_particles(np.asarray(body.position), RADIUS, grain)
+        pairs = ids[np.asarray(body.pairs)]
+    else:
+        ids = sim.add_particles(lattice(spacing), RADIUS, grain)
+        pairs = ids[neighbour_pairs()]
     if plates:
         sim.add_wall(gr.PlaneWall((0, 0, 0), (0, 0, 1), grain, label="bottom"))
         lid = sim.add_wall(gr.PlaneWall((0, 0, top), (0, 0, -1), grain, label="top"))
         lid.motion = gr.Translation((0.0, 0.0, -PLATE_SPEED))
     if bonded:
         law = gr.ParallelBond(normal_stiffness=2e10, shear_stiffness=0.8e10,
-                              tensile_strength=3e5, shear_strength=3e5,
+                              tensile_strength=1e5, shear_strength=1e5,
                               strength_distribution="weibull", strength_spread=6.0)
-        sim.add_bonds(law, pairs=ids[neighbour_pairs()], tolerance=0.01, seed=7)
+        sim.add_bonds(law, pairs=pairs, tolerance=0.1, seed=7)
     return sim
 
 
@@ -114,14 +125,14 @@ def run(threads: int, steps: int, settle: int) -> dict:
     import bed
 
     out = {"threads": threads}
-    block = build(threads, 1.0, bonded=True, plates=True)
+    block = build(threads, 1.0, bonded=True, plates=True, random=True)
     out["spheres"], out["bonds"] = len(block.particles), len(block.bonds)
     out["dt"] = block.dt
     out["block"] = timed(block, steps)
     out["bond_share"] = bond_pass_seconds(block, steps) / out["block"]["seconds"]
-    # to failure: keep compressing until a tenth of the bonds has broken (at most 20 × steps)
+    # to failure: keep compressing until a tenth of the bonds has broken (at most 40 × steps)
     start = time.perf_counter()
-    for _ in range(20):
+    for _ in range(40):
         if block.bonds.broken_count >= 0.1 * len(block.bonds):
             break
         block.run(steps=steps)
@@ -154,7 +165,7 @@ def main(argv=None):
     parser.add_argument("--settle", type=int, default=3000,
                         help="settling steps of the bed before its timed phase b")
     args = parser.parse_args(argv)
-    print(f"bonded block: {SIDE}^3 spheres, six bonds each; load average "
+    print(f"bonded block: random dense, {SIDE} diameters a side; load average "
           f"{os.getloadavg()[0]:.2f}")
     for threads in args.threads:
         r = run(threads, args.steps, args.settle)
