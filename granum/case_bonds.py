@@ -46,8 +46,6 @@ _Id = Annotated[int, Field(ge=0)]
 
 #: the methods whose records these keys write back
 METHODS = ("fix_particles", "add_bonds")
-#: the particle source these keys add (a ``particles`` entry of type bonded_body)
-BODY_METHOD = "add_bonded_body"
 
 # descriptions of the bond laws' parameters (granum.models.bond; the laws check the ranges)
 _LAW_FIELDS = {

@@ -809,9 +809,9 @@ class Simulation:
         if self.dt_requested is None:
             if rayleigh == math.inf:
                 raise TimeStepError("dt: no particles yet, so no Rayleigh time step; give dt")
-            dt = min(self.time_step_fraction * rayleigh,
-                     BOND_TIME_STEP_FRACTION * self.bonds.critical_time_step())
-            self.bonds.check_time_step(dt, self.allow_large_time_step)
+            limit = self.bonds.critical_time_step()
+            dt = min(self.time_step_fraction * rayleigh, BOND_TIME_STEP_FRACTION * limit)
+            self.bonds.check_time_step(dt, self.allow_large_time_step, limit)
             return dt
         self.bonds.check_time_step(self.dt_requested, self.allow_large_time_step)
         if self.dt_requested > rayleigh and not self.allow_large_time_step:

@@ -24,7 +24,7 @@ import numpy as np
 from ..errors import TimeStepError, require_range
 from ..kernels.bonds import LOAD_WIDTH, STATE_WIDTH
 from ..kernels.bundles import Bonds
-from ..models.bond.strength import SHEAR, TENSILE, sample_strengths
+from ..models.bond.strength import sample_strengths
 
 #: the per-bond arrays, in the order of granum.kernels.bundles.Bonds (before the CSR and base)
 _FIELDS = ("pair", "stiffness", "damping", "radius", "length", "strength", "state", "stress",
@@ -32,7 +32,6 @@ _FIELDS = ("pair", "stiffness", "damping", "radius", "length", "strength", "stat
 #: host-only per-bond arrays that a checkpoint also keeps
 _HOST_FIELDS = ("law",)
 _RECORD_FIELDS = ("time", "point", "mode", "ids")
-MODES = {TENSILE: "tensile", SHEAR: "shear"}
 #: the default time step's share of the bonds' stability limit (critical_time_step): ω dt ≤ 0.4
 #: in the stiffest mode keeps velocity Verlet's energy error in it below ~2 % (it scales as
 #: (ω dt)²/8), and leaves room for the contact law that acts beside the bond
@@ -210,14 +209,14 @@ class BondSet:
         largest = float(omega_squared.max())
         return 2.0 / math.sqrt(largest) if largest > 0.0 else math.inf
 
-    def check_time_step(self, dt: float, allow_large: bool) -> None:
+    def check_time_step(self, dt: float, allow_large: bool, limit: float | None = None) -> None:
         """TimeStepError if dt is above the bonds' stability limit, or above 2/γ of the mass
         damping (explicit damping is stable for γ dt < 2)."""
         if self.mass_damping * dt >= 2.0 and len(self):
             raise TimeStepError(f"dt = {dt:.4g} s with bonds.mass_damping = "
                                 f"{self.mass_damping:.4g} 1/s: explicit damping needs "
                                 f"mass_damping × dt < 2; use dt < {2.0 / self.mass_damping:.4g} s")
-        limit = self.critical_time_step()
+        limit = self.critical_time_step() if limit is None else limit
         if dt > limit and not allow_large:
             raise TimeStepError(
                 f"dt = {dt:.4g} s is above the stability limit of the bonds, {limit:.4g} s "

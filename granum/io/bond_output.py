@@ -25,12 +25,13 @@ import io
 
 import numpy as np
 
+from ..models.bond.strength import MODE_NAMES
 from . import atomic
 
 FILE_NAME = "bond_breaks.csv"
 COLUMNS = ("time", "x", "y", "z", "mode", "first", "second")
-#: the names of the failure modes (granum.models.bond.strength: 1 tensile, 2 shear)
-MODES = {1: "tensile", 2: "shear"}
+#: the failure modes by code (granum.models.bond.strength: 1 tensile, 2 shear)
+MODES = {code: name for code, name in enumerate(MODE_NAMES) if code}
 
 
 def has_bonds(simulation) -> bool:

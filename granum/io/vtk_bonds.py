@@ -28,10 +28,10 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..models.bond.strength import MODE_NAMES
 from .frames import FrameSeriesWriter
 
 #: mode names by the ``mode`` (``broken``) code of granum.models.bond.strength
-MODE_NAMES = ("intact", "tensile", "shear")
 
 
 def bond_cells(simulation) -> dict:

@@ -156,7 +156,7 @@ class Bonds(NamedTuple):
     state: np.ndarray  # (B, STATE_WIDTH) stored forces and moments, last normal
     stress: np.ndarray  # (B, 2) peak tensile and shear stress of the last update, Pa
     broken: np.ndarray  # (B,) int64: 0 intact, 1 tensile, 2 shear
-    break_step: np.ndarray  # (B,) int64 step of the chunk it broke in, -1 intact
+    break_step: np.ndarray  # (B,) int64 step of the chunk it broke in, -1: none to record
     break_point: np.ndarray  # (B, 3) where it broke, m
     load: np.ndarray  # (B, LOAD_WIDTH) scratch: force on B, torques on A and B
     particle_start: np.ndarray  # (N + 1,) int64

@@ -40,8 +40,10 @@ A step, as phases (velocity Verlet; Euler and leapfrog differ only in ``move_par
    candidate list built with the neighbour list, mesh walls through a per-particle triangle list
    built with it too, one contact per touching feature (``_mesh_forces``, granum.kernels.mesh).
 3. Extra force passes: their loads are in the pass slot (``Scratch.extra_force`` /
-   ``extra_torque``, granum.passes), written before the pair loop; each path below adds a
-   particle's row once, in the same place of its sum, whatever the chunk (granum.kernels.integrate).
+   ``extra_torque``, granum.passes), written before the pair loop — the host's external loads,
+   and with bonds the bond pass (granum.kernels.bonds), which ``advance`` runs before each
+   step's pair loop and which folds the external loads in; each path below adds a particle's
+   row once, in the same place of its sum, whatever the chunk (granum.kernels.integrate).
 4. Body update, free spheres fused: once row i is done, particle i has its whole load (unless an
    earlier chunk lists it: a "late" particle, and every clump member), so the pair loop closes
    its step right there — the final half kick, the finiteness check, and inside a chunk of steps

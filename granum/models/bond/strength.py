@@ -30,6 +30,8 @@ from numba import njit
 from ...errors import ConfigurationError, require_positive, require_range
 
 INTACT, TENSILE, SHEAR = 0, 1, 2
+#: the name of each state code (outputs: bond_breaks.csv, the VTK ``mode`` field data)
+MODE_NAMES = ("intact", "tensile", "shear")
 DISTRIBUTIONS = ("constant", "normal", "weibull")
 
 
